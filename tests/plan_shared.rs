@@ -98,15 +98,14 @@ fn shared_winglet_every_edge() {
     check_every_edge("winglet_holes.stl", 0.005 * S, 1.0);
 }
 
-/// Known weakness: near the tips (|x| > 900) the 3D distance between
-/// passes falls short of the step by up to 2.5 mm, on about 4% of the
-/// points; elsewhere it holds to 0.5%. There a 29.4 mm walk crosses up to 29
-/// skinny facets of the tip fan (6 mid-surface) and its chord is only
-/// 27.5–28.3 mm: the section zigzags, so the distance along the mesh (what
-/// the walk measures, exactly) exceeds the 3D distance this metric takes.
+/// Near the tips (|x| > 970) skinny facets sag by different amounts and
+/// the section zigzags: the polyline there is up to 27% longer than the
+/// surface. The walk's panel measure (plan::measure) takes that out to about
+/// 1%, but not all of it: at the very tips a few points per edge (0.3%)
+/// are up to 2.6% short of the step.
 #[test]
 fn shared_quarter_ellipsoid_every_edge() {
-    check_every_edge("quarter_ellipsoid.stl", 0.1 * S, 0.95);
+    check_every_edge("quarter_ellipsoid.stl", 0.04 * S, 0.99);
 }
 
 #[test]

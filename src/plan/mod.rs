@@ -6,6 +6,7 @@
 //! reference by walks perpendicular to it; rasters repeat the offset.
 
 pub mod curve;
+pub mod measure;
 mod error;
 pub mod metrics;
 pub mod point;

@@ -10,6 +10,7 @@
 //! along the plane to the nearest crossing of that hole's loop ahead and
 //! goes on there; the gap counts as its straight chord.
 
+use super::measure::SectionLength;
 use super::{Location, Surface, EPS};
 use crate::geom::Plane;
 use crate::mesh::boundary::LoopKind;
@@ -173,9 +174,14 @@ pub struct Landing {
     pub gap: Option<(f64, f64)>,
 }
 
+/// Longest panel of a walk's [`SectionLength`] measure, mm.
+pub const MAX_PANEL: f64 = 50.0;
+
 /// Walks `distance` mm along the section from `start` and interpolates the
 /// point at exactly that length (paper §3: "a point that is exactly at the
-/// set distance is calculated through interpolation").
+/// set distance is calculated through interpolation"). Lengths, here and in
+/// the returned ends and gaps, are [`SectionLength`]'s, in panels of at most
+/// `distance` (and [`MAX_PANEL`]).
 pub fn walk_distance(s: Surface, start: &WalkStart, distance: f64, bridge: bool) -> WalkEnd {
     let mut landing = None;
     let mut last_n = match start.at {
@@ -183,24 +189,29 @@ pub fn walk_distance(s: Surface, start: &WalkStart, distance: f64, bridge: bool)
         Location::Hole(_) => DVec3::ZERO,
     };
     let mut gap: Option<(f64, f64)> = None;
+    let mut measure = SectionLength::new(start.p, distance.min(MAX_PANEL));
+    let mut measured = 0.0;
     let end = walk_section(s, start, bridge, |ch| {
+        let before = measured;
+        measured = measure.advance(ch.b, ch.len).max(before);
         match ch.at {
             Location::Face(f) => last_n = s.mesh.normals[f as usize],
-            Location::Hole(_) if gap.is_none() => gap = Some((ch.before, ch.before + ch.len)),
+            Location::Hole(_) if gap.is_none() => gap = Some((before, measured)),
             Location::Hole(_) => {}
         }
-        if ch.before + ch.len < distance {
+        if measured < distance {
             return true;
         }
-        let t = if ch.len > 0.0 { ((distance - ch.before) / ch.len).clamp(0.0, 1.0) } else { 0.0 };
+        let len = measured - before;
+        let t = if len > 0.0 { ((distance - before) / len).clamp(0.0, 1.0) } else { 0.0 };
         let dir = if ch.len > 0.0 { (ch.b - ch.a) / ch.len } else { start.toward.normalize_or_zero() };
         landing = Some(Landing { p: ch.a.lerp(ch.b, t), at: ch.at, n: last_n, dir, gap });
         false
     });
     match (landing, end) {
         (Some(l), _) => WalkEnd::Reached(l),
-        (None, SectionEnd::Boundary { at, half_edge, length }) => WalkEnd::Boundary { at, half_edge, length },
-        (None, SectionEnd::Closed { length }) => WalkEnd::Closed { length },
+        (None, SectionEnd::Boundary { at, half_edge, .. }) => WalkEnd::Boundary { at, half_edge, length: measured },
+        (None, SectionEnd::Closed { .. }) => WalkEnd::Closed { length: measured },
         (None, _) => WalkEnd::Lost,
     }
 }

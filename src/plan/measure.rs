@@ -1,0 +1,153 @@
+//! The length of a walk along a plane section (paper §3, "the curvilinear
+//! distance ... cumulating the distances between consecutive points").
+//!
+//! Summing every facet-to-facet chord counts the mesh's faceting: where
+//! skinny facets sag by different amounts (a scan's noise, a coarse
+//! tessellation of a tight curve) the section zigzags and its polyline is
+//! longer than the surface it samples, by up to a quarter on the shared
+//! ellipsoid's tips. So the section is measured in panels instead: each
+//! panel's length is Richardson's extrapolation of its chord `c` and the
+//! two chords through its middle point `h`, `(4h − c) / 3`. On a circular
+//! arc of turning θ this is the arc within θ⁴/7680; facet-scale zigzag
+//! enters only through three points. A panel ends at a chord of `panel`
+//! mm or where the section has turned by about 60° (tight bends stay near
+//! exact);
+//! on a plane the length is the straight distance, as before.
+
+use glam::DVec3;
+
+/// A panel ends once its two half chords differ in direction by this much
+/// (cos 15°: the section has turned by about 60° over the panel), judged
+/// once its chord spans half a panel so that facet zigzag does not count.
+const COS_MAX_HALF_TURN: f64 = 0.965_925_826_289_068_3;
+
+/// Measures a section walked point by point.
+#[derive(Debug, Clone)]
+pub struct SectionLength {
+    panel: f64,
+    /// Length of the panels already closed.
+    closed: f64,
+    /// The current panel's points: section length walked (raw polyline), position.
+    points: Vec<(f64, DVec3)>,
+    /// The longest chord of the current panel so far.
+    widest: f64,
+}
+
+impl SectionLength {
+    /// Starts at `start`; panels with chords of at most `panel` mm.
+    pub fn new(start: DVec3, panel: f64) -> SectionLength {
+        SectionLength { panel: panel.max(1e-9), closed: 0.0, points: vec![(0.0, start)], widest: 0.0 }
+    }
+
+    /// The measured length from the start to `p`, the next point of the
+    /// section, `raw` mm of polyline after the previous one.
+    pub fn advance(&mut self, p: DVec3, raw: f64) -> f64 {
+        let walked = self.points.last().map_or(0.0, |q| q.0) + raw;
+        self.points.push((walked, p));
+        let panel = self.panel_length();
+        self.widest = self.widest.max(panel.chord);
+        // A panel ends at its full chord, where the section has turned far,
+        // where it comes back toward the panel's start (a tight tube), or
+        // after twice its length of polyline.
+        let ends = panel.chord >= self.panel
+            || (panel.chord >= 0.5 * self.panel && panel.turned)
+            || panel.chord < 0.9 * self.widest
+            || walked >= 2.0 * self.panel;
+        if ends {
+            self.closed += panel.length;
+            self.points.clear();
+            self.points.push((0.0, p));
+            self.widest = 0.0;
+            return self.closed;
+        }
+        self.closed + panel.length
+    }
+
+    /// The current panel's Richardson length, chord and turn.
+    fn panel_length(&self) -> Panel {
+        let (first, last) = (self.points[0].1, self.points[self.points.len() - 1]);
+        let mid = self.point_at(0.5 * last.0);
+        let (h1, h2) = (mid - first, last.1 - mid);
+        let (l1, l2) = (h1.length(), h2.length());
+        let chord = first.distance(last.1);
+        // Never less than the chord nor more than the polyline (a crease).
+        let length = ((4.0 * (l1 + l2) - chord) / 3.0).max(chord).min(last.0);
+        Panel { length, chord, turned: h1.dot(h2) < COS_MAX_HALF_TURN * l1 * l2 }
+    }
+
+    /// The point of the current panel `walked` mm of polyline from its start.
+    fn point_at(&self, walked: f64) -> DVec3 {
+        let i = self.points.partition_point(|q| q.0 < walked).clamp(1, self.points.len() - 1);
+        let (a, b) = (self.points[i - 1], self.points[i]);
+        let t = if b.0 > a.0 { ((walked - a.0) / (b.0 - a.0)).clamp(0.0, 1.0) } else { 1.0 };
+        a.1.lerp(b.1, t)
+    }
+}
+
+/// The current panel as measured.
+struct Panel {
+    length: f64,
+    chord: f64,
+    turned: bool,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A circular arc of radius `r`, `n` points a step apart in angle.
+    fn measure_arc(r: f64, turn: f64, n: usize, panel: f64, wiggle: f64) -> f64 {
+        let at = |i: usize| {
+            let a = turn * i as f64 / n as f64;
+            let rr = r + if i % 2 == 1 { wiggle } else { 0.0 };
+            DVec3::new(rr * a.cos(), rr * a.sin(), 0.0)
+        };
+        let mut m = SectionLength::new(at(0), panel);
+        let mut last = 0.0;
+        for i in 1..=n {
+            last = m.advance(at(i), at(i).distance(at(i - 1)));
+        }
+        last
+    }
+
+    #[test]
+    fn a_straight_section_measures_its_length() {
+        let mut m = SectionLength::new(DVec3::ZERO, 10.0);
+        let mut l = 0.0;
+        for i in 1..=37 {
+            l = m.advance(DVec3::new(0.7 * i as f64, 0.0, 0.0), 0.7);
+        }
+        assert!((l - 0.7 * 37.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn arcs_measure_their_length_at_any_radius() {
+        // A tube narrower than half a panel is measured in panels that end
+        // where the section turns back: within 2% over a half turn.
+        for (r, tol) in [(5.0, 2e-2), (20.0, 1e-3), (86.0, 1e-3), (400.0, 1e-3)] {
+            // A quarter turn and a half turn, in 200 facets, panels of 29.4 mm.
+            for turn in [0.5, 1.0].map(|k| k * std::f64::consts::PI) {
+                let l = measure_arc(r, turn, 200, 29.4, 0.0);
+                assert!((l - r * turn).abs() < tol * r * turn, "r {r}, turn {turn}: {l} vs {}", r * turn);
+            }
+        }
+    }
+
+    #[test]
+    fn facet_zigzag_does_not_inflate_the_length() {
+        // Every other point 0.8 mm off an r = 86 arc, 1.6 mm apart: the
+        // polyline is about 12% longer than the arc; the panels 2% at most.
+        let (r, turn, n) = (86.0, 0.6, 32);
+        let zig = measure_arc(r, turn, n, 29.4, 0.8);
+        let polyline: f64 = {
+            let at = |i: usize| {
+                let a = turn * i as f64 / n as f64;
+                let rr = r + if i % 2 == 1 { 0.8 } else { 0.0 };
+                DVec3::new(rr * a.cos(), rr * a.sin(), 0.0)
+            };
+            (1..=n).map(|i| at(i).distance(at(i - 1))).sum()
+        };
+        assert!(polyline > 1.1 * r * turn);
+        assert!((zig - r * turn).abs() < 0.025 * r * turn, "{zig} vs {}", r * turn);
+    }
+}

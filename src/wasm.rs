@@ -362,16 +362,17 @@ mod kernels {
         serde_json::from_value(v).map_err(|e| format!("{kind} parameters: {e}"))
     }
 
-    /// Runs the planner of `kind`. The planners take no progress sink yet,
-    /// so `progress` is told only where planning starts and ends.
+    /// Runs the planner of `kind`. A raster tells `progress` after each
+    /// pass; the single-curve planners (curve, point, spiral) are told only
+    /// where they start and end.
     pub fn plan(
         part: &Part,
         kind: &str,
         v: serde_json::Value,
-        _progress: &dyn Fn(f64, &str),
+        progress: &dyn Fn(f64, &str),
     ) -> Result<Path, String> {
         let planned = match kind {
-            "raster" => plan::raster(part, &params(kind, v)?),
+            "raster" => plan::raster_with_progress(part, &params(kind, v)?, &mut |f, stage| progress(f, stage)),
             "curve" => plan::curve(part, &params(kind, v)?),
             "point" => plan::point(part, &params(kind, v)?),
             "spiral" => plan::spiral(part, &params(kind, v)?),

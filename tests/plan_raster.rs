@@ -3,7 +3,7 @@
 mod common;
 
 use common::*;
-use mft::plan::raster::{raster_passes, PassKind, RasterParams};
+use mft::plan::raster::{raster_passes, raster_passes_with_progress, PassKind, RasterParams};
 use mft::plan::Surface;
 
 const S: f64 = 29.4;
@@ -111,4 +111,24 @@ fn raster_on_a_sphere_keeps_its_spacing_and_covers_the_patch() {
     assert!(coverage(&mesh, &r.passes, 0.5 * S * 1.02) > 0.995);
     let dev = worst_chord_deviation(&mesh, &r.passes);
     assert!(dev < 0.05 + 1e-6, "chord deviation {dev}");
+}
+
+#[test]
+fn raster_progress_is_told_after_each_pass_in_order_and_below_one() {
+    let mesh = cylinder(60, 50);
+    let b = boundary(&mesh);
+    let s = Surface { mesh: &mesh, boundary: &b };
+    let edge = edge_where(&mesh, &b, |p| (p.x / p.z).atan() < -59.9f64.to_radians());
+    let mut told: Vec<(f64, String)> = Vec::new();
+    let r = raster_passes_with_progress(s, &edge, &RasterParams::new(1, S), &mut |f, stage| told.push((f, stage.to_string()))).unwrap();
+    let regular = r.kinds.iter().filter(|k| **k == PassKind::Regular).count();
+    assert_eq!(told.len(), regular);
+    for (k, (f, stage)) in told.iter().enumerate() {
+        assert_eq!(stage, &format!("pass {}", k + 1));
+        assert!(*f > 0.0 && *f < 1.0, "fraction {f}");
+    }
+    assert!(told.windows(2).all(|w| w[1].0 > w[0].0), "fractions grow: {told:?}");
+    // The cylinder is a rectangle when unrolled: the estimate of its depth
+    // (area over edge length) is the arc, so the last pass is near the end.
+    assert!(told.last().unwrap().0 > 0.9, "{told:?}");
 }

@@ -117,9 +117,16 @@ fn raster_on_the_plate_reports_progress_and_returns_path_json() {
     assert!(!path.passes.is_empty());
     // Every point of a plane's raster lies on the plane.
     assert!(path.points().all(|q| q.p.z.abs() < 1e-6));
-    assert!(calls.length() >= 2, "progress called at the start and the end");
-    let last: Array = calls.get(calls.length() - 1).dyn_into().unwrap();
-    assert_eq!(last.get(0).as_f64(), Some(1.0));
+    // At the start, after each regular pass (growing, below 1) and at the
+    // end; fills and the closing pass are not told.
+    let n = calls.length() as usize;
+    assert!(n >= 4 && n <= path.passes.len() + 2, "progress: start, one call a regular pass, end ({n} calls)");
+    let fraction = |i: u32| -> f64 { Array::from(&calls.get(i)).get(0).as_f64().unwrap() };
+    assert_eq!(fraction(0), 0.0);
+    assert!((1..calls.length() - 1).all(|i| fraction(i) > fraction(i - 1) && fraction(i) < 1.0));
+    let stage = Array::from(&calls.get(1)).get(1).as_string().unwrap();
+    assert_eq!(stage, "pass 1");
+    assert_eq!(fraction(calls.length() - 1), 1.0);
 }
 
 #[wasm_bindgen_test]

@@ -18,7 +18,7 @@ pub mod walk;
 pub use curve::{curve, CurveParams};
 pub use error::PlanError;
 pub use point::{point, PointParams};
-pub use raster::{raster, RasterParams};
+pub use raster::{raster, raster_with_progress, RasterParams};
 pub use spiral::{spiral, Centre, SpiralParams};
 
 use crate::mesh::boundary::Boundary;

@@ -130,8 +130,16 @@ impl Raster {
 /// assert!((q.p.y - 30.0).abs() < 1e-9 && q.n == DVec3::Z);
 /// ```
 pub fn raster(part: &Part, p: &RasterParams) -> Result<Path, PlanError> {
+    raster_with_progress(part, p, &mut |_, _| {})
+}
+
+/// [`raster`], telling `progress(fraction, stage)` after each pass. The
+/// fraction is the distance planned over the part's depth from the edge,
+/// estimated as its area over the edge's length (exact for a rectangle),
+/// and stays below 1 until the raster is done.
+pub fn raster_with_progress(part: &Part, p: &RasterParams, progress: &mut dyn FnMut(f64, &str)) -> Result<Path, PlanError> {
     let edge = edge_half_edges(&part.boundary, "edge", p.edge)?;
-    let r = raster_passes(Surface::from(part), edge, p)?;
+    let r = raster_passes_with_progress(Surface::from(part), edge, p, progress)?;
     Ok(Path {
         kind: PathKind::Raster,
         mesh: MeshRef { name: part.name.clone(), triangles: part.mesh.face_count() },
@@ -143,6 +151,11 @@ pub fn raster(part: &Part, p: &RasterParams) -> Result<Path, PlanError> {
 
 /// Plans a raster from the boundary half-edges `edge` (in loop order).
 pub fn raster_passes(s: Surface, edge: &[u32], p: &RasterParams) -> Result<Raster, PlanError> {
+    raster_passes_with_progress(s, edge, p, &mut |_, _| {})
+}
+
+/// [`raster_passes`], with progress as in [`raster_with_progress`].
+pub fn raster_passes_with_progress(s: Surface, edge: &[u32], p: &RasterParams, progress: &mut dyn FnMut(f64, &str)) -> Result<Raster, PlanError> {
     positive("step", p.step)?;
     if let Some(f) = p.first {
         positive("first", f)?;
@@ -161,8 +174,10 @@ pub fn raster_passes(s: Surface, edge: &[u32], p: &RasterParams) -> Result<Raste
             value: smallest,
         });
     }
+    let depth = estimated_depth(s, edge);
     let mut out = Raster::default();
     let mut regular = 0;
+    let mut planned = 0.0;
     // Closing segments wait for the end, to be kept clear of later passes.
     let mut closing: Vec<(u32, Segment)> = Vec::new();
     for k in 0..max_passes {
@@ -179,6 +194,8 @@ pub fn raster_passes(s: Surface, edge: &[u32], p: &RasterParams) -> Result<Raste
         }
         out.push(PassKind::Regular, Some(d), off.segments);
         regular += 1;
+        planned += d;
+        progress((planned / depth).min(0.99), &format!("pass {regular}"));
         reference = Reference::from_curves(&off.next, 0.25 * d.min(p.distance(k + 1)));
     }
     if p.closing && !closing.is_empty() {
@@ -195,6 +212,20 @@ pub fn raster_passes(s: Surface, edge: &[u32], p: &RasterParams) -> Result<Raste
         });
     }
     Ok(out)
+}
+
+/// The part's depth from the edge, for progress: its area over the edge's
+/// length (at least the length of the bounding box's diagonal / 100).
+fn estimated_depth(s: Surface, edge: &[u32]) -> f64 {
+    let length: f64 = edge
+        .iter()
+        .map(|&h| {
+            let (a, b) = s.mesh.half_edge_vertices(h as usize);
+            s.mesh.positions[a as usize].distance(s.mesh.positions[b as usize])
+        })
+        .sum();
+    let (lo, hi) = s.mesh.bounding_box();
+    (s.mesh.area() / length.max(1e-9)).max(0.01 * lo.distance(hi)).max(1e-9)
 }
 
 /// The closing segments with the points that come within `gap` of a regular

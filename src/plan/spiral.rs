@@ -6,7 +6,8 @@
 use super::curve::{extend_ends, resample_params, split_at_holes, Ends, SegmentGrid};
 use super::error::positive;
 use super::resample::{default_max_gap, default_tolerance};
-use super::walk::{walk_section, WalkStart};
+use super::measure::SectionLength;
+use super::walk::{walk_section, WalkStart, MAX_PANEL};
 use super::{Location, Mark, PlanError, Surface};
 use crate::geom::{closest_on_triangle, Plane};
 use crate::mesh::boundary::LoopKind;
@@ -154,12 +155,17 @@ fn radial_points(s: Surface, b: DVec3, at: Location, u: DVec3, n: DVec3, first: 
             next += pitch;
         }
     }
+    let mut measure = SectionLength::new(b, pitch.min(MAX_PANEL));
+    let mut measured = 0.0;
     walk_section(s, &start, true, |ch| {
         if let Location::Face(f) = ch.at {
             last_n = s.mesh.normals[f as usize];
         }
-        while ch.before + ch.len >= next {
-            let t = if ch.len > 0.0 { ((next - ch.before) / ch.len).clamp(0.0, 1.0) } else { 0.0 };
+        let before = measured;
+        measured = measure.advance(ch.b, ch.len).max(before);
+        let len = measured - before;
+        while measured >= next {
+            let t = if len > 0.0 { ((next - before) / len).clamp(0.0, 1.0) } else { 0.0 };
             let dir = if ch.len > 0.0 { (ch.b - ch.a) / ch.len } else { u };
             out.push(Mark { p: ch.a.lerp(ch.b, t), at: ch.at, n: last_n, away: dir });
             next += pitch;

@@ -8,6 +8,7 @@ use mft::mesh::{load_file, Part};
 use mft::plan::{Centre, CurveParams, PointParams, RasterParams, SpiralParams};
 use crate::krl::{write_program, RobotArgs};
 use mft::path::Path;
+use std::io::IsTerminal;
 use std::path::{Path as FsPath, PathBuf};
 
 fn load(mesh: &FsPath, load: &LoadArgs) -> Result<Part, String> {
@@ -105,7 +106,15 @@ pub fn raster(a: &RasterArgs) -> Result<(), String> {
         closing: !a.no_closing,
         fill_holes: true,
     };
-    let path = mft::plan::raster(&part, &params).map_err(|e| e.to_string())?;
+    let path = if std::io::stderr().is_terminal() {
+        // Progress on one line of the terminal, cleared when done.
+        let shown = mft::plan::raster_with_progress(&part, &params, &mut |f, stage| eprint!("\rplanning: {stage} ({:.0}%)   ", 100.0 * f));
+        eprint!("\r{:40}\r", "");
+        shown
+    } else {
+        mft::plan::raster(&part, &params)
+    }
+    .map_err(|e| e.to_string())?;
     finish(&part, &path, &a.output, a.krl.as_deref(), &a.robot)
 }
 

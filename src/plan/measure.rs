@@ -21,7 +21,10 @@ use glam::DVec3;
 /// once its chord spans half a panel so that facet zigzag does not count.
 const COS_MAX_HALF_TURN: f64 = 0.965_925_826_289_068_3;
 
-/// Measures a section walked point by point.
+/// Measures a section walked point by point. [`advance`](Self::advance)
+/// is cheap; the Richardson lengths are worked out only where a panel ends
+/// or a caller asks ([`length`](Self::length)), since a walk needs them
+/// only near its target.
 #[derive(Debug, Clone)]
 pub struct SectionLength {
     panel: f64,
@@ -29,66 +32,94 @@ pub struct SectionLength {
     closed: f64,
     /// The current panel's points: section length walked (raw polyline), position.
     points: Vec<(f64, DVec3)>,
-    /// The longest chord of the current panel so far.
-    widest: f64,
+    /// The longest chord of the current panel so far, squared.
+    widest2: f64,
+    /// When the last point closed a panel: that panel's points and the
+    /// length before it (for [`length_before`](Self::length_before)).
+    previous: Option<(Vec<(f64, DVec3)>, f64)>,
 }
 
 impl SectionLength {
     /// Starts at `start`; panels with chords of at most `panel` mm.
     pub fn new(start: DVec3, panel: f64) -> SectionLength {
-        SectionLength { panel: panel.max(1e-9), closed: 0.0, points: vec![(0.0, start)], widest: 0.0 }
+        SectionLength { panel: panel.max(1e-9), closed: 0.0, points: vec![(0.0, start)], widest2: 0.0, previous: None }
     }
 
-    /// The measured length from the start to `p`, the next point of the
-    /// section, `raw` mm of polyline after the previous one.
-    pub fn advance(&mut self, p: DVec3, raw: f64) -> f64 {
-        let walked = self.points.last().map_or(0.0, |q| q.0) + raw;
+    /// Adds `p`, the next point of the section, `raw` mm of polyline after the previous one.
+    pub fn advance(&mut self, p: DVec3, raw: f64) {
+        let walked = self.points[self.points.len() - 1].0 + raw;
         self.points.push((walked, p));
-        let panel = self.panel_length();
-        self.widest = self.widest.max(panel.chord);
+        let chord2 = self.points[0].1.distance_squared(p);
+        self.widest2 = self.widest2.max(chord2);
         // A panel ends at its full chord, where the section has turned far,
         // where it comes back toward the panel's start (a tight tube), or
-        // after twice its length of polyline.
-        let ends = panel.chord >= self.panel
-            || (panel.chord >= 0.5 * self.panel && panel.turned)
-            || panel.chord < 0.9 * self.widest
-            || walked >= 2.0 * self.panel;
+        // after twice its length of polyline. The turn is looked at only
+        // once the polyline is 2% longer than the chord (a 60° turn makes it
+        // 4.7% longer): a straight-ish section skips the arithmetic.
+        let ends = chord2 >= self.panel * self.panel
+            || chord2 < 0.81 * self.widest2
+            || walked >= 2.0 * self.panel
+            || (chord2 >= 0.25 * self.panel * self.panel && walked * walked >= 1.0404 * chord2 && richardson(&self.points).1);
         if ends {
-            self.closed += panel.length;
+            let before = self.closed;
+            self.closed += richardson(&self.points).0;
+            let done = std::mem::take(&mut self.points);
+            self.points = self.previous.take().map(|(v, _)| v).unwrap_or_default();
             self.points.clear();
             self.points.push((0.0, p));
-            self.widest = 0.0;
-            return self.closed;
+            self.widest2 = 0.0;
+            self.previous = Some((done, before));
+        } else {
+            self.previous = None;
         }
-        self.closed + panel.length
     }
 
-    /// The current panel's Richardson length, chord and turn.
-    fn panel_length(&self) -> Panel {
-        let (first, last) = (self.points[0].1, self.points[self.points.len() - 1]);
-        let mid = self.point_at(0.5 * last.0);
-        let (h1, h2) = (mid - first, last.1 - mid);
-        let (l1, l2) = (h1.length(), h2.length());
-        let chord = first.distance(last.1);
-        // Never less than the chord nor more than the polyline (a crease).
-        let length = ((4.0 * (l1 + l2) - chord) / 3.0).max(chord).min(last.0);
-        Panel { length, chord, turned: h1.dot(h2) < COS_MAX_HALF_TURN * l1 * l2 }
+    /// The measured length from the start to the last point added.
+    pub fn length(&self) -> f64 {
+        match self.points.len() {
+            1 => self.closed,
+            _ => self.closed + richardson(&self.points).0,
+        }
     }
 
-    /// The point of the current panel `walked` mm of polyline from its start.
-    fn point_at(&self, walked: f64) -> DVec3 {
-        let i = self.points.partition_point(|q| q.0 < walked).clamp(1, self.points.len() - 1);
-        let (a, b) = (self.points[i - 1], self.points[i]);
-        let t = if b.0 > a.0 { ((walked - a.0) / (b.0 - a.0)).clamp(0.0, 1.0) } else { 1.0 };
-        a.1.lerp(b.1, t)
+    /// The measured length from the start to the point before the last.
+    pub fn length_before(&self) -> f64 {
+        let (points, base) = match &self.previous {
+            Some((v, before)) => (&v[..], *before),
+            None => (&self.points[..], self.closed),
+        };
+        match points.len() {
+            0..=2 => base,
+            n => base + richardson(&points[..n - 1]).0,
+        }
+    }
+
+    /// At least [`length`](Self::length), without the arithmetic: the
+    /// closed panels and the raw polyline since.
+    pub fn upper_bound(&self) -> f64 {
+        self.closed + self.points[self.points.len() - 1].0
     }
 }
 
-/// The current panel as measured.
-struct Panel {
-    length: f64,
-    chord: f64,
-    turned: bool,
+/// A panel's Richardson length `(4h − c) / 3` (never less than its chord
+/// nor more than its polyline: a crease), and whether its two half chords
+/// differ in direction by more than 15°.
+fn richardson(points: &[(f64, DVec3)]) -> (f64, bool) {
+    let (first, last) = (points[0].1, points[points.len() - 1]);
+    let mid = point_at(points, 0.5 * last.0);
+    let (h1, h2) = (mid - first, last.1 - mid);
+    let (l1, l2) = (h1.length(), h2.length());
+    let chord = first.distance(last.1);
+    let length = ((4.0 * (l1 + l2) - chord) / 3.0).max(chord).min(last.0);
+    (length, h1.dot(h2) < COS_MAX_HALF_TURN * l1 * l2)
+}
+
+/// The point of a panel `walked` mm of polyline from its start.
+fn point_at(points: &[(f64, DVec3)], walked: f64) -> DVec3 {
+    let i = points.partition_point(|q| q.0 < walked).clamp(1, points.len() - 1);
+    let (a, b) = (points[i - 1], points[i]);
+    let t = if b.0 > a.0 { ((walked - a.0) / (b.0 - a.0)).clamp(0.0, 1.0) } else { 1.0 };
+    a.1.lerp(b.1, t)
 }
 
 #[cfg(test)]
@@ -103,21 +134,23 @@ mod tests {
             DVec3::new(rr * a.cos(), rr * a.sin(), 0.0)
         };
         let mut m = SectionLength::new(at(0), panel);
-        let mut last = 0.0;
+        let mut before = 0.0;
         for i in 1..=n {
-            last = m.advance(at(i), at(i).distance(at(i - 1)));
+            m.advance(at(i), at(i).distance(at(i - 1)));
+            // The lengths grow, and the cheap bound is one.
+            assert!(m.length_before() == before && m.length() >= before - 1e-9 && m.upper_bound() >= m.length());
+            before = m.length();
         }
-        last
+        m.length()
     }
 
     #[test]
     fn a_straight_section_measures_its_length() {
         let mut m = SectionLength::new(DVec3::ZERO, 10.0);
-        let mut l = 0.0;
         for i in 1..=37 {
-            l = m.advance(DVec3::new(0.7 * i as f64, 0.0, 0.0), 0.7);
+            m.advance(DVec3::new(0.7 * i as f64, 0.0, 0.0), 0.7);
+            assert!((m.length() - 0.7 * i as f64).abs() < 1e-12);
         }
-        assert!((l - 0.7 * 37.0).abs() < 1e-12);
     }
 
     #[test]

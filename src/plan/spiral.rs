@@ -156,13 +156,15 @@ fn radial_points(s: Surface, b: DVec3, at: Location, u: DVec3, n: DVec3, first: 
         }
     }
     let mut measure = SectionLength::new(b, pitch.min(MAX_PANEL));
-    let mut measured = 0.0;
     walk_section(s, &start, true, |ch| {
         if let Location::Face(f) = ch.at {
             last_n = s.mesh.normals[f as usize];
         }
-        let before = measured;
-        measured = measure.advance(ch.b, ch.len).max(before);
+        measure.advance(ch.b, ch.len);
+        if measure.upper_bound() < next {
+            return true;
+        }
+        let (before, measured) = (measure.length_before(), measure.length());
         let len = measured - before;
         while measured >= next {
             let t = if len > 0.0 { ((next - before) / len).clamp(0.0, 1.0) } else { 0.0 };

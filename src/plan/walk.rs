@@ -190,15 +190,17 @@ pub fn walk_distance(s: Surface, start: &WalkStart, distance: f64, bridge: bool)
     };
     let mut gap: Option<(f64, f64)> = None;
     let mut measure = SectionLength::new(start.p, distance.min(MAX_PANEL));
-    let mut measured = 0.0;
     let end = walk_section(s, start, bridge, |ch| {
-        let before = measured;
-        measured = measure.advance(ch.b, ch.len).max(before);
+        measure.advance(ch.b, ch.len);
         match ch.at {
             Location::Face(f) => last_n = s.mesh.normals[f as usize],
-            Location::Hole(_) if gap.is_none() => gap = Some((before, measured)),
+            Location::Hole(_) if gap.is_none() => gap = Some((measure.length_before(), measure.length())),
             Location::Hole(_) => {}
         }
+        if measure.upper_bound() < distance {
+            return true;
+        }
+        let (before, measured) = (measure.length_before(), measure.length());
         if measured < distance {
             return true;
         }
@@ -210,8 +212,8 @@ pub fn walk_distance(s: Surface, start: &WalkStart, distance: f64, bridge: bool)
     });
     match (landing, end) {
         (Some(l), _) => WalkEnd::Reached(l),
-        (None, SectionEnd::Boundary { at, half_edge, .. }) => WalkEnd::Boundary { at, half_edge, length: measured },
-        (None, SectionEnd::Closed { .. }) => WalkEnd::Closed { length: measured },
+        (None, SectionEnd::Boundary { at, half_edge, .. }) => WalkEnd::Boundary { at, half_edge, length: measure.length() },
+        (None, SectionEnd::Closed { .. }) => WalkEnd::Closed { length: measure.length() },
         (None, _) => WalkEnd::Lost,
     }
 }

@@ -44,7 +44,7 @@ fn winglet_raster() -> Path {
         }
         segments.retain(|s| s.points.len() > 1);
         if !segments.is_empty() {
-            passes.push(Pass { index: passes.len(), segments });
+            passes.push(Pass { kind: None, index: passes.len(), segments });
         }
     }
     Path { kind: PathKind::Raster, mesh: MeshRef { name: "winglet_holes.stl".into(), triangles: n }, params: serde_json::json!({}), passes, toolpath: None }

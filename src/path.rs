@@ -26,6 +26,22 @@ pub struct Segment {
 pub struct Pass {
     pub index: usize,
     pub segments: Vec<Segment>,
+    /// What a raster's pass is (`None` for the other planners' paths).
+    pub kind: Option<PassKind>,
+}
+
+/// What a pass of a raster is (the path file's `"kind"` of a pass).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PassKind {
+    /// At the planned distance from the pass before (or the edge).
+    Regular,
+    /// Half a step from a hole's edge, where the strip beside it is wider
+    /// than half a step.
+    Fill,
+    /// The last pass, half a step from the far boundary wherever the strip
+    /// left before it is wider than half a step.
+    Closing,
 }
 
 /// What kind of path a planner made.
@@ -120,6 +136,8 @@ impl FramesJson {
 #[derive(Serialize, Deserialize)]
 struct PassJson {
     index: usize,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    kind: Option<PassKind>,
     segments: Vec<SegmentJson>,
 }
 
@@ -203,7 +221,7 @@ fn pass_to_json(pass: &Pass) -> PassJson {
             frames: Some(FramesJson::of(&s.points)),
         })
         .collect();
-    PassJson { index: pass.index, segments }
+    PassJson { index: pass.index, kind: pass.kind, segments }
 }
 
 fn pass_from_json(i: usize, pass: PassJson) -> Result<Pass, PathFileError> {
@@ -221,7 +239,7 @@ fn pass_from_json(i: usize, pass: PassJson) -> Result<Pass, PathFileError> {
             .collect();
         segments.push(Segment { points });
     }
-    Ok(Pass { index: pass.index, segments })
+    Ok(Pass { kind: pass.kind, index: pass.index, segments })
 }
 
 #[cfg(test)]
@@ -235,7 +253,7 @@ mod tests {
             kind: PathKind::Raster,
             mesh: MeshRef { name: "plate".into(), triangles: 12 },
             params: serde_json::json!({"step": 29.4}),
-            passes: vec![Pass { index: 0, segments: vec![Segment { points: vec![q, q] }] }],
+            passes: vec![Pass { kind: None, index: 0, segments: vec![Segment { points: vec![q, q] }] }],
             toolpath: None,
         };
         let text = path.to_json();

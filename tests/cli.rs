@@ -155,3 +155,27 @@ fn krl_from_the_planner_matches_krl_from_the_path_file() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn raster_passes_carry_their_kind_and_no_fill_leaves_fills_out() {
+    let dir = std::env::temp_dir().join(format!("mft-cli-kinds-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let kinds = |extra: &[&str]| -> Vec<String> {
+        let out = dir.join("p.json");
+        let mesh = shared("winglet_holes.stl");
+        let mut args = vec!["raster", &mesh, "--edge", "1", "--step", "29.4", "-o", out.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        let run = mft(&args);
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        json["passes"].as_array().unwrap().iter().map(|p| p["kind"].as_str().unwrap().to_string()).collect()
+    };
+    let all = kinds(&[]);
+    assert_eq!(all[0], "regular");
+    assert!(all.iter().any(|k| k == "fill"), "the winglet's holes get fills: {all:?}");
+    assert!(all.iter().all(|k| ["regular", "fill", "closing"].contains(&k.as_str())));
+    let without = kinds(&["--no-fill"]);
+    assert!(without.iter().all(|k| k != "fill"), "{without:?}");
+    assert_eq!(without.iter().filter(|k| *k == "regular").count(), all.iter().filter(|k| *k == "regular").count());
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -23,7 +23,7 @@ fn files(opts: &KrlOptions) -> Vec<KrlFile> {
                 .collect();
             let (a, b): (Vec<PathPoint>, Vec<PathPoint>) = pts.into_iter().partition(|q| q.p.x < 150.0);
             let segments = [a, b].into_iter().filter(|s| !s.is_empty()).map(|points| Segment { points }).collect();
-            Pass { index: k, segments }
+            Pass { kind: None, index: k, segments }
         })
         .collect();
     let path = Path { kind: PathKind::Raster, mesh: MeshRef { name: "plate".into(), triangles: 0 }, params: serde_json::json!({}), passes, toolpath: None };

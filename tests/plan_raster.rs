@@ -132,3 +132,28 @@ fn raster_progress_is_told_after_each_pass_in_order_and_below_one() {
     // (area over edge length) is the arc, so the last pass is near the end.
     assert!(told.last().unwrap().0 > 0.9, "{told:?}");
 }
+
+#[test]
+fn raster_passes_say_their_kind_in_the_path_file() {
+    // A plate with a hole in the middle: fills beside it, regular passes,
+    // and the kinds survive the path file.
+    let mesh = plate(400.0, 300.0, 40, 30, |x, y| (x - 200.0).hypot(y - 150.0) > 60.0);
+    let b = boundary(&mesh);
+    let s = Surface { mesh: &mesh, boundary: &b };
+    let edge = edge_where(&mesh, &b, |p| p.y.abs() < 1e-9);
+    let r = raster_passes(s, &edge, &RasterParams::new(1, S)).unwrap();
+    assert!(r.kinds.contains(&PassKind::Fill), "{:?}", r.kinds);
+    let path = mft::path::Path {
+        kind: mft::path::PathKind::Raster,
+        mesh: mft::path::MeshRef { name: "plate".into(), triangles: mesh.face_count() },
+        params: serde_json::Value::Null,
+        passes: r.passes.clone(),
+        toolpath: None,
+    };
+    let back = mft::path::Path::from_json(&path.to_json()).unwrap();
+    let kinds: Vec<PassKind> = back.passes.iter().map(|p| p.kind.unwrap()).collect();
+    assert_eq!(kinds, r.kinds);
+    // The library's spacing metric skips the fills: within 0.5% here.
+    let stats = mft::plan::metrics::spacing_errors(&back.passes, S);
+    assert!(stats.count > 100 && stats.max_abs_error < 0.005 * S, "{stats:?}");
+}

@@ -19,7 +19,7 @@ fn plate_path(passes: usize) -> String {
     let passes = (0..passes)
         .map(|k| {
             let points = (0..=30).map(|i| PathPoint { p: DVec3::new(10.0 * i as f64, 29.4 * k as f64, 0.0), n: DVec3::Z, face: 0 }).collect();
-            Pass { index: k, segments: vec![Segment { points }] }
+            Pass { kind: None, index: k, segments: vec![Segment { points }] }
         })
         .collect();
     Path { kind: PathKind::Raster, mesh: MeshRef { name: "plate".into(), triangles: 2 }, params: serde_json::json!({}), passes, toolpath: None }.to_json()

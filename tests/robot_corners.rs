@@ -80,7 +80,7 @@ fn zigzag(n: usize) -> Path {
         kind: PathKind::Raster,
         mesh: MeshRef { name: "plane".into(), triangles: 0 },
         params: serde_json::json!({}),
-        passes: vec![Pass { index: 0, segments: vec![Segment { points }] }],
+        passes: vec![Pass { kind: None, index: 0, segments: vec![Segment { points }] }],
         toolpath: None,
     }
 }

@@ -35,7 +35,7 @@ fn cylinder_path(passes: usize, hole: bool) -> Path {
                 let n = DVec3::new(t.sin(), 0.0, t.cos());
                 segments.last_mut().unwrap().points.push(PathPoint { p: n * R + DVec3::Y * y, n, face: i });
             }
-            Pass { index: k, segments }
+            Pass { kind: None, index: k, segments }
         })
         .collect();
     Path {
@@ -194,7 +194,7 @@ fn a_link_over_a_ridge_is_lifted_clear_of_the_mesh() {
         kind: PathKind::Raster,
         mesh: MeshRef { name: "roof".into(), triangles: 4 },
         params: serde_json::json!({}),
-        passes: vec![Pass { index: 0, segments: vec![side(-200.0)] }, Pass { index: 1, segments: vec![side(200.0)] }],
+        passes: vec![Pass { kind: None, index: 0, segments: vec![side(-200.0)] }, Pass { kind: None, index: 1, segments: vec![side(200.0)] }],
         toolpath: None,
     };
     let params = MotionParams::default();

@@ -85,7 +85,7 @@ fn toolpath_times_rise_and_match_the_distances() {
     let passes = (0..3)
         .map(|k| {
             let points = (0..=30).map(|i| PathPoint { p: DVec3::new(10.0 * i as f64, 29.4 * k as f64, 0.0), n: DVec3::Z, face: 0 }).collect();
-            Pass { index: k, segments: vec![Segment { points }] }
+            Pass { kind: None, index: k, segments: vec![Segment { points }] }
         })
         .collect();
     let path = Path { kind: PathKind::Raster, mesh: MeshRef { name: "plane".into(), triangles: 0 }, params: serde_json::json!({}), passes, toolpath: None };

@@ -53,7 +53,7 @@ fn facet_raster(facets: &[(DVec3, DVec3)], step: f64, spacing: f64) -> Path {
         segments.push(Segment { points });
         segments.retain(|s| s.points.len() > 1);
         if !segments.is_empty() {
-            passes.push(Pass { index: passes.len(), segments });
+            passes.push(Pass { kind: None, index: passes.len(), segments });
         }
     }
     Path {

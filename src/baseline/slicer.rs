@@ -156,6 +156,7 @@ pub fn slice_raster(mesh: &Mesh, reference: &[DVec3], params: &SlicerParams) -> 
         orient_along(&mut segments, travel);
         if !segments.is_empty() {
             passes.push(Pass {
+                kind: None,
                 index: passes.len(),
                 segments,
             });

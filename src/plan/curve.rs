@@ -53,7 +53,7 @@ pub fn curve(part: &Part, p: &CurveParams) -> Result<Path, PlanError> {
         kind: PathKind::Curve,
         mesh: MeshRef { name: part.name.clone(), triangles: part.mesh.face_count() },
         params: serde_json::to_value(p).unwrap_or_default(),
-        passes: vec![Pass { index: 0, segments: off.segments }],
+        passes: vec![Pass { kind: None, index: 0, segments: off.segments }],
         toolpath: None,
     })
 }

@@ -9,7 +9,7 @@ mod grid;
 use glam::DVec3;
 
 use crate::mesh::Mesh;
-use crate::path::Pass;
+use crate::path::{Pass, PassKind};
 use bvh::Bvh;
 use grid::Grid;
 
@@ -244,10 +244,14 @@ pub struct SpacingStats {
 /// of pass k and its error against `step`. Points whose closest location on
 /// pass k is the first or last point of one of its segments (no
 /// perpendicular foot, e.g. beyond its end or at a hole) are skipped.
+/// A raster's fill and closing passes are left out: each regular pass is
+/// measured against the regular pass before it.
 pub fn spacing_samples(passes: &[Pass], step: f64) -> Vec<SpacingSample> {
+    let regular: Vec<usize> = (0..passes.len()).filter(|&k| passes[k].kind.is_none_or(|kind| kind == PassKind::Regular)).collect();
     let mut samples = Vec::new();
-    for k in 1..passes.len() {
-        let previous = Pieces::new(std::iter::once(&passes[k - 1]), step.abs().max(1e-6));
+    for w in regular.windows(2) {
+        let k = w[1];
+        let previous = Pieces::new(std::iter::once(&passes[w[0]]), step.abs().max(1e-6));
         for q in passes[k].segments.iter().flat_map(|s| s.points.iter()) {
             let Some((i, d)) = previous.nearest(q.p, f64::INFINITY) else {
                 continue;
@@ -277,7 +281,7 @@ pub fn spacing_samples(passes: &[Pass], step: f64) -> Vec<SpacingSample> {
 ///     let points = (0..=10)
 ///         .map(|i| PathPoint { p: DVec3::new(10.0 * i as f64, y(10.0 * i as f64), 0.0), n: DVec3::Z, face: 0 })
 ///         .collect();
-///     Pass { index: 0, segments: vec![Segment { points }] }
+///     Pass { kind: None, index: 0, segments: vec![Segment { points }] }
 /// };
 /// let passes = [pass(&|_| 0.0), pass(&|x| if x == 50.0 { 35.0 } else { 30.0 })];
 /// let stats = spacing_errors(&passes, 30.0);
@@ -384,6 +388,7 @@ mod tests {
             })
             .collect();
         Pass {
+            kind: None,
             index,
             segments: vec![Segment { points }],
         }

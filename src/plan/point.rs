@@ -33,7 +33,7 @@ pub fn point(part: &Part, p: &PointParams) -> Result<Path, PlanError> {
         kind: PathKind::Point,
         mesh: MeshRef { name: part.name.clone(), triangles: part.mesh.face_count() },
         params: serde_json::to_value(p).unwrap_or_default(),
-        passes: vec![Pass { index: 0, segments: vec![Segment { points: vec![q] }] }],
+        passes: vec![Pass { kind: None, index: 0, segments: vec![Segment { points: vec![q] }] }],
         toolpath: None,
     })
 }

@@ -65,19 +65,7 @@ impl RasterParams {
     }
 }
 
-/// What a pass of a raster is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum PassKind {
-    /// At the planned distance from the pass before (or the edge).
-    Regular,
-    /// Half a step from a hole's edge, where the strip beside it is wider
-    /// than half a step.
-    Fill,
-    /// The last pass, half a step from the far boundary wherever the strip
-    /// left before it is wider than half a step.
-    Closing,
-}
+pub use crate::path::PassKind;
 
 /// The passes of a raster, what each is, and how far each regular or
 /// closing pass is from the regular pass before it (from the edge for the first).
@@ -92,7 +80,7 @@ pub struct Raster {
 
 impl Raster {
     fn push(&mut self, kind: PassKind, distance: Option<f64>, segments: Vec<Segment>) {
-        self.passes.push(Pass { index: self.passes.len(), segments });
+        self.passes.push(Pass { kind: Some(kind), index: self.passes.len(), segments });
         self.kinds.push(kind);
         self.distances.push(distance);
     }

@@ -138,7 +138,7 @@ pub fn spiral_pass(s: Surface, p: &SpiralParams) -> Result<Pass, PlanError> {
     if segments.is_empty() {
         return Err(PlanError::BeyondSurface { name: "start".into(), value: p.start, reason: "no spiral point lies on the surface".into() });
     }
-    Ok(Pass { index: 0, segments })
+    Ok(Pass { kind: None, index: 0, segments })
 }
 
 /// Along the cut through `b` containing `u` and `n`, walking toward `u`:

@@ -81,6 +81,10 @@ pub struct RasterArgs {
     /// Do not add a closing pass along the far edge.
     #[arg(long)]
     pub no_closing: bool,
+    /// Do not add fill passes half a step from holes' edges (the path file
+    /// marks every raster pass "regular", "fill" or "closing").
+    #[arg(long)]
+    pub no_fill: bool,
     #[command(flatten)]
     pub sample: SampleArgs,
     #[command(flatten)]
@@ -104,7 +108,7 @@ pub fn raster(a: &RasterArgs) -> Result<(), String> {
         max_gap: a.sample.max_gap,
         tolerance: a.sample.tolerance,
         closing: !a.no_closing,
-        fill_holes: true,
+        fill_holes: !a.no_fill,
     };
     let path = if std::io::stderr().is_terminal() {
         // Progress on one line of the terminal, cleared when done.

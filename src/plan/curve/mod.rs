@@ -1,0 +1,214 @@
+//! The parallel curve (paper §3, Figs. 6–7): for each reference segment the
+//! walk perpendicular to it gives the point at surface distance `d`; the
+//! points, with loops and fold-backs removed, are extended to the boundary
+//! at both ends with the closest points of two skew lines (Eqs. 4–9).
+//!
+//! A reference is a boundary edge (seeds at segment middles `P_i`, planes
+//! perpendicular to the segments: Eqs. 1–3) or a previous curve (seeds at
+//! its points, planes perpendicular to its local tangent). Curves keep their
+//! bridged points across holes, so the next offset stays in line beyond a hole.
+//!
+//! Here: the offset put together. The reference and its seeds are in
+//! `reference.rs`, the walks from the seeds in `runs.rs`, the ends and hole
+//! splits in `ends.rs`, the grid of reference segments in `grid.rs`.
+
+use super::error::positive;
+use super::resample::{default_max_gap, default_tolerance, resample, Resample};
+use super::{Mark, PlanError, Surface};
+use crate::mesh::Part;
+use crate::mesh::boundary::Boundary;
+use crate::path::{MeshRef, Pass, Path, PathKind, Segment};
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+mod ends;
+mod grid;
+mod reference;
+mod runs;
+
+pub(crate) use ends::{extend_ends, split_at_holes, Ends};
+pub use grid::SegmentGrid;
+pub use reference::{seed_start, Reference, Seed};
+pub use runs::{walk_runs, walk_runs_and_fills};
+
+/// Request for one curve parallel to an edge.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CurveParams {
+    /// The reference edge, #1, #2, ... of the outer boundary.
+    pub edge: usize,
+    /// Surface distance from the edge, mm.
+    pub distance: f64,
+    #[serde(default = "default_max_gap")]
+    pub max_gap: f64,
+    #[serde(default = "default_tolerance")]
+    pub tolerance: f64,
+}
+
+/// The curve at `distance` from edge `edge` of a part, as a one-pass path.
+pub fn curve(part: &Part, p: &CurveParams) -> Result<Path, PlanError> {
+    let d = positive("distance", p.distance)?;
+    let r = resample_params(p.max_gap, p.tolerance)?;
+    let edge = edge_half_edges(&part.boundary, "edge", p.edge)?;
+    let s = Surface::from(part);
+    let reference = Reference::from_half_edges(s, edge)?;
+    let off = offset(s, &reference, d, &r);
+    if off.segments.is_empty() {
+        return Err(PlanError::BeyondSurface {
+            name: "distance".into(),
+            value: d,
+            reason: format!("no walk from edge #{} reaches that far", p.edge),
+        });
+    }
+    Ok(Path {
+        kind: PathKind::Curve,
+        mesh: MeshRef { name: part.name.clone(), triangles: part.mesh.face_count() },
+        params: serde_json::to_value(p).unwrap_or_default(),
+        passes: vec![Pass { kind: None, index: 0, segments: off.segments }],
+        toolpath: None,
+    })
+}
+
+/// Checks `max_gap` and `tolerance`.
+pub fn resample_params(max_gap: f64, tolerance: f64) -> Result<Resample, PlanError> {
+    positive("max_gap", max_gap)?;
+    if max_gap < 1e-3 {
+        return Err(PlanError::NotPositive { name: "max_gap (at least 0.001 mm)".into(), value: max_gap });
+    }
+    Ok(Resample { max_gap, tolerance: positive("tolerance", tolerance)? })
+}
+
+/// The boundary half-edges of edge `#id`.
+pub fn edge_half_edges<'a>(b: &'a Boundary, name: &str, id: usize) -> Result<&'a [u32], PlanError> {
+    b.edges
+        .iter()
+        .find(|e| e.id == id)
+        .map(|e| e.half_edges.as_slice())
+        .ok_or(PlanError::NoSuchEdge { name: name.into(), id, count: b.edges.len() })
+}
+
+/// One offset of a reference: the pass (split at holes, resampled) and the
+/// reference for the next offset (the same points plus the bridged ones).
+#[derive(Debug, Clone, Default)]
+pub struct Offset {
+    pub segments: Vec<Segment>,
+    /// Fill segments beside holes (see [`walk_runs_and_fills`]).
+    pub fills: Vec<Segment>,
+    /// Closing segments half a step before the far boundary, where it is
+    /// nearer than a step.
+    pub closing: Vec<Segment>,
+    pub next: Vec<Vec<Mark>>,
+}
+
+/// The curve at surface distance `d` from `reference`.
+pub fn offset(s: Surface, reference: &Reference, d: f64, r: &Resample) -> Offset {
+    // One grid: the reference (tag 0) and its end rays (tag RAY).
+    // Simplified within 0.2% of the step: the distance tests have 1% slack.
+    let simple: Vec<Vec<DVec3>> = reference.polylines.iter().map(|l| simplify(l, 0.002 * d)).collect();
+    let lines = with_end_rays(&simple, d);
+    let tags: Vec<u32> = (0..lines.len()).map(|i| if i < simple.len() { 0 } else { RAY }).collect();
+    let grid = SegmentGrid::tagged(&lines, &tags, 2.3 * d);
+    let longest = reference.polylines.iter().flat_map(|l| l.windows(2)).map(|w| w[0].distance(w[1])).fold(0.0, f64::max);
+    let step = (0.25 * d).min(r.max_gap).max(1e-3);
+    let ends = Ends { near: &grid, along: &grid, d, reach: 3.0 * d + 2.0 * longest, step };
+    let mut out = Offset::default();
+    let (runs, fills, closing) = walk_runs_and_fills(s, reference, d, &grid);
+    for mut run in runs {
+        extend_ends(s, &mut run, &ends);
+        let (segments, next) = split_at_holes(s, &run, r, &ends);
+        out.segments.extend(segments);
+        if !next.is_empty() {
+            out.next.push(next);
+        }
+    }
+    if fills.is_empty() && closing.is_empty() {
+        return out;
+    }
+    // Fill and closing points are kept clear of the new pass (no crossing).
+    let pass_lines: Vec<Vec<DVec3>> = out.segments.iter().map(|g| g.points.iter().map(|q| q.p).collect()).collect();
+    let pass_grid = SegmentGrid::new(&pass_lines, 2.3 * d);
+    let clear = |dense: Vec<Mark>, into: &mut Vec<Segment>| {
+        // Consecutive points are at most max_gap apart: keeping each half of
+        // that (and a little) away from the pass keeps every chord off it.
+        let gap = (0.5 * r.max_gap + 0.5).min(0.45 * d);
+        let near = |m: &Mark| pass_grid.distance_within(m.p, gap) < gap;
+        for piece in dense.split(near) {
+            if piece.len() >= 2 {
+                into.push(Segment { points: piece.iter().filter_map(Mark::path_point).collect() });
+            }
+        }
+    };
+    for fill in fills {
+        for piece in resample(s, &fill, r) {
+            clear(piece, &mut out.fills);
+        }
+    }
+    // Closing runs are not at distance d from the reference: their ends go
+    // straight on to the boundary, without sliding or keeping clear.
+    let none: [Vec<DVec3>; 0] = [];
+    let no_grid = SegmentGrid::new(&none, 1.0);
+    let close_ends = Ends { near: &no_grid, along: &no_grid, ..ends };
+    for mut run in closing {
+        extend_ends(s, &mut run, &close_ends);
+        for piece in resample(s, &run, r) {
+            clear(piece, &mut out.closing);
+        }
+    }
+    out
+}
+
+/// Douglas–Peucker: the fewest points of `line` keeping every dropped point
+/// within `tol` of the simplified line.
+pub fn simplify(line: &[DVec3], tol: f64) -> Vec<DVec3> {
+    if line.len() < 3 {
+        return line.to_vec();
+    }
+    let mut keep = vec![false; line.len()];
+    keep[0] = true;
+    keep[line.len() - 1] = true;
+    let mut stack = vec![(0, line.len() - 1)];
+    while let Some((a, b)) = stack.pop() {
+        let (mut worst, mut at) = (0.0, a);
+        for i in a + 1..b {
+            let e = super::resample::segment_distance(line[a], line[b], line[i]);
+            if e > worst {
+                worst = e;
+                at = i;
+            }
+        }
+        if worst > tol {
+            keep[at] = true;
+            stack.push((a, at));
+            stack.push((at, b));
+        }
+    }
+    line.iter().zip(&keep).filter(|(_, &k)| k).map(|(p, _)| *p).collect()
+}
+
+/// Tag of the end rays in an offset's grid (queries for the reference itself skip them).
+pub const RAY: u32 = 1;
+
+/// The reference polylines, each continued 2 d straight on past both ends
+/// (along the direction over its last quarter step).
+fn with_end_rays(lines: &[Vec<DVec3>], d: f64) -> Vec<Vec<DVec3>> {
+    let mut out = lines.to_vec();
+    for line in lines {
+        let (Some(&first), Some(&last)) = (line.first(), line.last()) else { continue };
+        let back = |ends: &mut dyn Iterator<Item = &DVec3>, from: DVec3| {
+            let mut dir = None;
+            for &p in ends {
+                dir = (from - p).try_normalize();
+                if from.distance(p) >= 0.25 * d {
+                    break;
+                }
+            }
+            dir
+        };
+        if let Some(dir) = back(&mut line.iter().skip(1), first) {
+            out.push(vec![first, first + 2.0 * d * dir]);
+        }
+        if let Some(dir) = back(&mut line.iter().rev().skip(1), last) {
+            out.push(vec![last, last + 2.0 * d * dir]);
+        }
+    }
+    out
+}

@@ -1,0 +1,120 @@
+//! A curve's reference (paper §3, Eqs. 1–3): a boundary edge, seeds at its
+//! segment middles `P_i` with planes perpendicular to the segments, or a
+//! previous curve, seeds at its points with planes perpendicular to its
+//! local tangent.
+
+use crate::geom::Plane;
+use crate::plan::walk::WalkStart;
+use crate::plan::{Location, Mark, PlanError, Surface};
+use glam::DVec3;
+
+/// A start of a perpendicular walk: a point and the reference's direction there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Seed {
+    pub mark: Mark,
+    /// Unit tangent of the reference (the cutting plane's normal).
+    pub tangent: DVec3,
+}
+
+/// What curves are offset from: pieces of seeds, and the reference
+/// polyline itself (to recognise points that another part of it is nearer to).
+#[derive(Debug, Clone, Default)]
+pub struct Reference {
+    pub pieces: Vec<Vec<Seed>>,
+    pub polylines: Vec<Vec<DVec3>>,
+}
+
+impl Reference {
+    /// A boundary edge: one seed at the middle of each segment (Eqs. 1–3).
+    /// Segments that do not chain start a new piece.
+    pub fn from_half_edges(s: Surface, half_edges: &[u32]) -> Result<Reference, PlanError> {
+        let mesh = s.mesh;
+        let mut r = Reference::default();
+        let mut prev_end = u32::MAX;
+        for &h in half_edges {
+            if h as usize >= mesh.opposite.len() {
+                return Err(PlanError::BadReference { reason: format!("half-edge {h} is not in the mesh") });
+            }
+            let (a, b) = mesh.half_edge_vertices(h as usize);
+            let (pa, pb) = (mesh.positions[a as usize], mesh.positions[b as usize]);
+            let Some(tangent) = (pb - pa).try_normalize() else { continue };
+            if a != prev_end || r.pieces.is_empty() {
+                r.pieces.push(Vec::new());
+                r.polylines.push(vec![pa]);
+            }
+            prev_end = b;
+            let f = h / 3;
+            let n = mesh.normals[f as usize];
+            let away = n.cross(tangent).normalize_or_zero();
+            let mark = Mark { p: 0.5 * (pa + pb), at: Location::Face(f), n, away };
+            r.pieces.last_mut().unwrap().push(Seed { mark, tangent });
+            r.polylines.last_mut().unwrap().push(pb);
+        }
+        if r.pieces.is_empty() {
+            return Err(PlanError::BadReference { reason: "the edge has no segment of non-zero length".into() });
+        }
+        Ok(r)
+    }
+
+    /// Previous curves: a seed at each point, the tangent along the chord
+    /// between the neighbours at least `h` mm away on either side (so very
+    /// close points do not tilt it).
+    pub fn from_curves(pieces: &[Vec<Mark>], h: f64) -> Reference {
+        let mut r = Reference::default();
+        for marks in pieces {
+            let n = marks.len();
+            // Seeds about `h` apart (bridged points and their neighbours all kept):
+            // resampling walks the mesh between the points they give.
+            let mut last_seed: Option<DVec3> = None;
+            let keep: Vec<bool> = (0..n)
+                .map(|i| {
+                    let special = marks[i].face().is_none()
+                        || (i > 0 && marks[i - 1].face().is_none())
+                        || (i + 1 < n && marks[i + 1].face().is_none())
+                        || i == 0
+                        || i + 1 == n;
+                    let far = last_seed.is_none_or(|q| q.distance(marks[i].p) >= h);
+                    let k = special || far;
+                    if k {
+                        last_seed = Some(marks[i].p);
+                    }
+                    k
+                })
+                .collect();
+            let seeds: Vec<Seed> = (0..n)
+                .filter(|&i| keep[i])
+                .filter_map(|i| {
+                    let p = marks[i].p;
+                    let a = (0..i).rev().find(|&j| marks[j].p.distance(p) >= h).unwrap_or(0);
+                    let b = (i + 1..n).find(|&j| marks[j].p.distance(p) >= h).unwrap_or(n - 1);
+                    let tangent = (marks[b].p - marks[a].p).try_normalize()?;
+                    Some(Seed { mark: marks[i], tangent })
+                })
+                .collect();
+            if !seeds.is_empty() {
+                r.pieces.push(seeds);
+                r.polylines.push(marks.iter().map(|m| m.p).collect());
+            }
+        }
+        r
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.pieces.is_empty()
+    }
+
+    /// The seeds in order over all pieces.
+    pub fn seeds(&self) -> impl Iterator<Item = &Seed> {
+        self.pieces.iter().flatten()
+    }
+}
+
+/// The walk start for a seed: plane through it perpendicular to the reference.
+pub fn seed_start(seed: &Seed) -> Option<WalkStart> {
+    Some(WalkStart {
+        p: seed.mark.p,
+        at: seed.mark.at,
+        plane: Plane::through(seed.mark.p, seed.tangent)?,
+        toward: seed.mark.away,
+    })
+}

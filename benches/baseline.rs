@@ -1,6 +1,7 @@
 //! Plane-slicer baseline on the shared meshes at 29.4 mm: passes, spacing
 //! error against the step (3D distance between neighbouring passes),
-//! coverage within step/2, and timings; plus the closest-point index speed.
+//! coverage within step/2, and timings; the MFT raster from every edge of
+//! the same meshes, measured the same way; plus the closest-point index speed.
 //!
 //! `cargo bench --bench baseline`
 
@@ -12,7 +13,8 @@ use common::{median_seconds, report};
 use glam::DVec3;
 use mft::baseline::slicer::{across_direction, slice_raster, SlicerParams};
 use mft::mesh::Mesh;
-use mft::plan::metrics::{coverage, spacing_errors, MeshIndex};
+use mft::plan::metrics::{coverage, spacing_errors, spacing_samples, spacing_stats, MeshIndex};
+use mft::plan::{raster, RasterParams};
 
 const STEP: f64 = 29.4;
 
@@ -35,9 +37,9 @@ fn main() {
         ),
         ("sphere_patch.stl", "edge x/z = −tan 35°", |p| p.x / p.z < -0.6995, None),
         ("plate_holes.stl", "edge x = 0", |p| p.x.abs() < 1e-3, None),
-        ("winglet_holes.stl", "edge x = 0 (#1)", |p| p.x.abs() < 1e-3, None),
+        ("winglet_holes.stl", "edge x = 0", |p| p.x.abs() < 1e-3, None),
         ("winglet_holes.stl", "edge x = 1600", |p| p.x > 1600.0 - 1e-3, None),
-        ("winglet_scan.stl", "edge x = 0 (#1)", |p| p.x.abs() < 0.2, None),
+        ("winglet_scan.stl", "edge x = 0", |p| p.x.abs() < 0.2, None),
     ];
     println!("| mesh | reference | plane normal | passes | spacing samples | max |error| (mm) | mean |error| (mm) | worst at | coverage r = S/2 | slice (ms) | metrics (ms) |");
     println!("|---|---|---|---:|---:|---:|---:|---|---:|---:|---:|");
@@ -68,7 +70,30 @@ fn main() {
         );
     }
     println!();
+    mft_beside();
+    println!();
     index_speed(&meshes::load("winglet_holes.stl").mesh);
+}
+
+/// The MFT raster from every edge of the same meshes, measured the same
+/// way (regular passes against the regular pass before; coverage by every pass).
+fn mft_beside() {
+    println!("| mesh | edge | MFT passes | spacing samples | max |error| (mm) | within 0.5 % of S | coverage r = S/2 |");
+    println!("|---|---:|---:|---:|---:|---:|---:|");
+    for name in ["cylinder_patch.stl", "quarter_ellipsoid.stl", "sphere_patch.stl", "plate_holes.stl", "winglet_holes.stl", "winglet_scan.stl"] {
+        let part = meshes::load(name);
+        for edge in 1..=part.boundary.edges.len() {
+            let path = raster(&part, &RasterParams::new(edge, STEP)).expect("raster");
+            let samples = spacing_samples(&path.passes, STEP);
+            let stats = spacing_stats(&samples);
+            let within = samples.iter().filter(|s| s.error.abs() <= 0.005 * STEP).count() as f64 / samples.len().max(1) as f64;
+            let cov = coverage(&part.mesh, &path.passes, STEP / 2.0);
+            println!(
+                "| {name} | #{edge} | {} | {} | {:.2} | {:.1} % | {:.1} % |",
+                path.passes.len(), stats.count, stats.max_abs_error, 100.0 * within, 100.0 * cov
+            );
+        }
+    }
 }
 
 /// 100k closest-point queries on the winglet (9211 triangles): points

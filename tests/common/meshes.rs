@@ -15,18 +15,19 @@ pub fn load(name: &str) -> Part {
     load_file(&shared(name), &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// The vertices, in order, of the numbered outer edge most of whose
-/// vertices satisfy `on_edge`.
-pub fn reference(part: &Part, on_edge: impl Fn(DVec3) -> bool) -> Vec<DVec3> {
-    let points = |e: &mft::mesh::boundary::Edge| -> Vec<DVec3> {
-        e.vertices.iter().map(|&v| part.mesh.positions[v as usize]).collect()
-    };
+/// The numbered outer edge most of whose vertices satisfy `on_edge`.
+pub fn reference_edge(part: &Part, on_edge: impl Fn(DVec3) -> bool) -> &mft::mesh::boundary::Edge {
     let share = |e: &mft::mesh::boundary::Edge| {
-        let pts = points(e);
-        pts.iter().filter(|p| on_edge(**p)).count() as f64 / pts.len().max(1) as f64
+        let on = e.vertices.iter().filter(|&&v| on_edge(part.mesh.positions[v as usize])).count();
+        on as f64 / e.vertices.len().max(1) as f64
     };
     let best = part.boundary.edges.iter().max_by(|a, b| share(a).total_cmp(&share(b)));
     let edge = best.unwrap_or_else(|| panic!("{}: no numbered edge", part.name));
     assert!(share(edge) > 0.9, "{}: no edge matches the reference", part.name);
-    points(edge)
+    edge
+}
+
+/// The vertices, in order, of [`reference_edge`].
+pub fn reference(part: &Part, on_edge: impl Fn(DVec3) -> bool) -> Vec<DVec3> {
+    reference_edge(part, on_edge).vertices.iter().map(|&v| part.mesh.positions[v as usize]).collect()
 }

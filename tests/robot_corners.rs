@@ -139,3 +139,27 @@ fn winglet_raster_keeps_the_limits_in_the_cell() {
     assert!(program.cycle_time >= paper - 1e-6 && program.cycle_time < 10.0 * paper, "cycle time {} s, paper {paper} s", program.cycle_time);
     println!("winglet raster: {} poses, cycle time {:.1} s (paper profiles alone {paper:.1} s), A,B,C rate {om:.1} deg/s, acceleration {al:.1} deg/s²", poses.len(), program.cycle_time);
 }
+
+#[test]
+fn smoothed_tool_axes_keep_the_tcp_over_its_point_and_shorten_the_winglet_cycle() {
+    let part = load_file(std::path::Path::new(WINGLET), &LoadOptions::default()).unwrap();
+    let path = mft::plan::raster(&part, &RasterParams::new(1, 29.4)).unwrap();
+    let facet = MotionParams { speed: 300.0, ..MotionParams::default() };
+    let smooth = MotionParams { smooth_normals: 20.0, ..facet.clone() };
+    let plan = |m: &MotionParams| plan_program(&path, Some(&part.mesh), &Cell::default_cell(), m, &ConfigParams::default()).unwrap();
+    let (a, b) = (plan(&facet), plan(&smooth));
+    // Every scan TCP still lies at the standoff from its own path point,
+    // along a unit axis within a few degrees of that point's facet normal.
+    let portions = link(&path, Some(&part.mesh), &smooth).unwrap();
+    for w in portions.iter().flat_map(|p| &p.waypoints) {
+        let Some(src) = w.source else { continue };
+        let q = path.passes[src.pass].segments[src.segment].points[src.point];
+        let axis = -w.r.z_axis;
+        assert!((w.p - (q.p + axis * smooth.standoff)).length() < 1e-9);
+        assert!(axis.angle_between(q.n).to_degrees() < 10.0, "axis {:.2}° off the facet normal", axis.angle_between(q.n).to_degrees());
+    }
+    assert!(b.cycle_time < 0.8 * a.cycle_time, "cycle time {} s smoothed, {} s with facet normals", b.cycle_time, a.cycle_time);
+    // Invalid windows are refused by name.
+    let bad = MotionParams { smooth_normals: -1.0, ..facet };
+    assert!(matches!(bad.validate(), Err(mft::motion::MotionError::BadParameter { name: "smooth_normals", .. })));
+}

@@ -5,6 +5,7 @@
 
 use glam::{DMat3, DQuat, DVec3};
 
+use super::smooth::smooth_normals;
 use super::{MotionError, MotionParams, Order, Portion, Source, Waypoint};
 use crate::geom::frames::tool_rotations;
 use crate::geom::triangle::line_crosses_triangle;
@@ -83,13 +84,14 @@ fn scan_portions(path: &Path, params: &MotionParams) -> Result<Vec<(Portion, usi
         travelled += 1;
         for (j, pts) in segments {
             let ps: Vec<DVec3> = pts.iter().map(|q| q.1).collect();
-            let ns: Vec<DVec3> = pts.iter().map(|q| q.2).collect();
+            let ns = smooth_normals(&ps, &pts.iter().map(|q| q.2).collect::<Vec<_>>(), params.smooth_normals);
             let rs = tool_rotations(&ps, &ns, params.twist, seed);
             seed = rs.last().map(|r| r.x_axis);
             let waypoints = pts
                 .iter()
                 .zip(rs)
-                .map(|(&(i, p, n), r)| Waypoint {
+                .zip(&ns)
+                .map(|((&(i, p, _), r), &n)| Waypoint {
                     p: p + n * params.standoff,
                     r,
                     source: Some(Source { pass: k, segment: j, point: i }),

@@ -3,6 +3,7 @@
 //! time parametrisation ([`timing`]).
 
 pub mod link;
+pub mod smooth;
 pub mod speed;
 pub mod timing;
 
@@ -36,6 +37,9 @@ pub struct MotionParams {
     pub order: Order,
     /// Rotation about the normal.
     pub twist: Twist,
+    /// Tool axes smoothed along each scan over this many mm (0: the facet
+    /// normals of the path, as planned). See [`smooth`].
+    pub smooth_normals: f64,
 }
 
 impl Default for MotionParams {
@@ -51,6 +55,7 @@ impl Default for MotionParams {
             link_spacing: 20.0,
             order: Order::Snake,
             twist: Twist::Minimal,
+            smooth_normals: 0.0,
         }
     }
 }
@@ -129,6 +134,7 @@ impl MotionParams {
         check("max_rot_accel", self.max_rot_accel, self.max_rot_accel > 0.0, "must be > 0 deg/s²")?;
         check("alpha", self.alpha, self.alpha > 0.0 && self.alpha <= 0.5, "must lie in (0, 0.5]")?;
         check("retract", self.retract, self.retract > 0.0, "must be > 0 mm")?;
-        check("link_spacing", self.link_spacing, self.link_spacing > 0.0, "must be > 0 mm")
+        check("link_spacing", self.link_spacing, self.link_spacing > 0.0, "must be > 0 mm")?;
+        check("smooth_normals", self.smooth_normals, self.smooth_normals >= 0.0, "must be a length ≥ 0 mm")
     }
 }

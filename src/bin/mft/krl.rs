@@ -54,6 +54,11 @@ pub struct RobotArgs {
     /// Smallest allowed |A5|, degrees [default: 5].
     #[arg(long)]
     singularity_margin: Option<f64>,
+    /// Smooth the tool axis along each scan over this many mm [default: 0,
+    /// the facet normals]: facet normals jump at triangle edges and, at a
+    /// standoff, zig-zag the TCP, which the corner limits slow down.
+    #[arg(long, value_name = "MM")]
+    smooth_normals: Option<f64>,
     /// Rotation about the normal: `minimal` (steady wrist) or `travel` (x along travel).
     #[arg(long, value_parser = ["minimal", "travel"])]
     twist: Option<String>,
@@ -104,6 +109,7 @@ pub fn write_program(path: &Path, mesh: Option<&Mesh>, a: &RobotArgs, out: &FsPa
         speed: a.speed.unwrap_or(d.speed),
         accel: a.accel.unwrap_or(d.accel),
         retract: a.retract.unwrap_or(d.retract),
+        smooth_normals: a.smooth_normals.unwrap_or(d.smooth_normals),
         twist: match a.twist.as_deref() {
             Some("travel") => Twist::Travel,
             Some(_) => Twist::Minimal,

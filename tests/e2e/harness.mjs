@@ -98,27 +98,20 @@ export async function waitStatus(page, re, timeout = 60000) {
   );
 }
 
-/** Pixels (RGBA) of the planner's canvas at CSS positions. */
+/** Pixels (RGBA) of the planner's drawn frame, a 3 x 3 window (lines are
+ *  thin; projections are sub-pixel) around each CSS position of its canvas.
+ *  The view reads them from its GL drawing buffer, in the render worker or
+ *  on the page, wherever it draws. */
 export function canvasPixels(page, points) {
-  return page.evaluate((pts) => {
-    const c = document.querySelector("mft-planner").shadowRoot.querySelector("canvas");
-    const k = c.width / c.clientWidth;
-    const t = document.createElement("canvas");
-    t.width = c.width;
-    t.height = c.height;
-    const g = t.getContext("2d");
-    g.drawImage(c, 0, 0);
-    // A 3 x 3 window around each point (lines are thin; projections are sub-pixel).
-    return pts.map(({ x, y }) => Array.from(g.getImageData(Math.round(x * k) - 1, Math.round(y * k) - 1, 3, 3).data));
-  }, points);
+  return page.evaluate((pts) => document.querySelector("mft-planner").viewer.pixels(pts), points);
 }
 
 /** CSS position, relative to the page, of a model point in the planner's view. */
 export async function pageXY(page, p) {
-  return page.evaluate((pt) => {
+  return page.evaluate(async (pt) => {
     const el = document.querySelector("mft-planner");
     const r = el.shadowRoot.querySelector("canvas").getBoundingClientRect();
-    const s = el.viewer.screenOf(pt);
+    const s = await el.viewer.screenOf(pt);
     return { x: r.left + s.x, y: r.top + s.y, cx: s.x, cy: s.y };
   }, p);
 }

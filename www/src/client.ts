@@ -1,6 +1,6 @@
 // The page's side of the worker: promise calls, progress, and cancel
 // (terminate the worker, start a fresh one, reload the mesh into it).
-import type { Capabilities, Krl, LoadOptions, MeshView, PathKind, Pick, Reply, Request } from "./protocol";
+import type { Capabilities, Krl, LoadOptions, MeshBuffers, MeshSummary, PathKind, Pick, Reply, Request } from "./protocol";
 
 type Pending = {
   resolve: (v: { value: unknown; ms: number }) => void;
@@ -25,13 +25,25 @@ export class KernelClient {
   /** Cap on drawn triangles (the wasm default when undefined). */
   displayTriangles: number | undefined;
   private meshLoaded: Promise<unknown> | null = null;
+  private displayKeys = 0;
 
-  constructor(private readonly makeWorker: () => Worker) {
+  /** `toView`, when given, receives one end of a channel whose other end
+   *  the planning worker gets: loaded parts' display buffers go through it
+   *  straight to the render worker (a fresh channel for each fresh worker). */
+  constructor(
+    private readonly makeWorker: () => Worker,
+    private readonly toView: ((port: MessagePort) => void) | null = null,
+  ) {
     this.start();
   }
 
   private start(): void {
     this.worker = this.makeWorker();
+    if (this.toView) {
+      const ch = new MessageChannel();
+      this.worker.postMessage({ id: 0, op: "display", port: ch.port1 } satisfies Request, [ch.port1]);
+      this.toView(ch.port2);
+    }
     this.worker.onmessage = (ev: MessageEvent<Reply>) => this.receive(ev.data);
     this.worker.onerror = (ev: ErrorEvent) => {
       ev.preventDefault();
@@ -66,14 +78,22 @@ export class KernelClient {
   }
 
   /** Loads a mesh. A Blob (or File) goes to the worker by reference, so
-   *  even a 50 MB file costs the page no copy; kept to reload after a cancel. */
-  async load(blob: Blob, name: string, options: LoadOptions = {}): Promise<{ mesh: MeshView; ms: number }> {
+   *  even a 50 MB file costs the page no copy; kept to reload after a cancel.
+   *  With a render port the display buffers go to the view under
+   *  `displayKey` and the mesh returned has none. */
+  async load(
+    blob: Blob,
+    name: string,
+    options: LoadOptions = {},
+  ): Promise<{ mesh: MeshSummary & Partial<MeshBuffers>; displayKey: number | null; ms: number }> {
     this.mesh = null;
-    const job = this.call({ op: "load", blob, name, options, displayTriangles: this.displayTriangles });
+    const displayKey = this.toView ? ++this.displayKeys : null;
+    const display = displayKey === null ? "reply" : { key: displayKey };
+    const job = this.call({ op: "load", blob, name, options, displayTriangles: this.displayTriangles, display });
     this.meshLoaded = job;
     const { value, ms } = await job;
     this.mesh = { blob, name, options };
-    return { mesh: value as MeshView, ms };
+    return { mesh: value as MeshSummary & Partial<MeshBuffers>, displayKey, ms };
   }
 
   async plan(kind: PathKind, params: Record<string, unknown>, progress?: Pending["progress"]) {
@@ -98,7 +118,9 @@ export class KernelClient {
     this.start();
     if (this.mesh) {
       const { blob, name, options } = this.mesh;
-      this.meshLoaded = this.call({ op: "load", blob, name, options, displayTriangles: this.displayTriangles }).catch(() => undefined);
+      this.meshLoaded = this.call({ op: "load", blob, name, options, displayTriangles: this.displayTriangles, display: "none" }).catch(
+        () => undefined,
+      );
     }
   }
 

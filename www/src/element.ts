@@ -4,10 +4,10 @@
 import { KernelClient, Cancelled } from "./client";
 import { CSS } from "./styles";
 import { FIELDS, checkField, checkRequest, defaults, kernelParams, krlRequest, type UiParams } from "./params";
-import type { Capabilities, Krl, LoadOptions, MeshView, PathJson, PathKind } from "./protocol";
+import type { Capabilities, Hit, Krl, LoadOptions, MeshSummary, PathJson, PathKind } from "./protocol";
 import { SessionStore } from "./session";
 import { baseName, download, stats, toCsv } from "./exports";
-import { Viewer, type Hit } from "./viewer";
+import { View } from "./view";
 import { bridgeUrl, RobotPanel, ROBOT_HTML, type ToolPose } from "./robot";
 
 type Mode = "edge" | "centre" | "read";
@@ -18,6 +18,10 @@ export interface PlannerOptions {
   sample?: string;
   /** Keep the last session in IndexedDB and restore it on load. */
   persist?: boolean;
+  /** "page" draws the view on the page's thread even where a worker could
+   *  (attribute `render="page"`); by default it draws in a render worker
+   *  when OffscreenCanvas with WebGL2 is there. */
+  render?: "worker" | "page";
 }
 
 /** What `plan()` accepts: the kind, the picks and any field (step, standoff, ...). */
@@ -44,15 +48,15 @@ function fmt(v: number, digits = 1): string {
 }
 
 export class MftPlanner extends HTMLElement {
-  static observedAttributes = ["sample", "persist", "display-triangles", "bridge"];
+  static observedAttributes = ["sample", "persist", "display-triangles", "bridge", "render"];
 
   private root: ShadowRoot;
   private client: KernelClient | null = null;
-  private viewer: Viewer | null = null;
+  private viewer: View | null = null;
   private store: SessionStore | null = null;
   private caps: Capabilities | null = null;
   private robotPanel: RobotPanel | null = null;
-  private mesh: MeshView | null = null;
+  private mesh: MeshSummary | null = null;
   private blob: Blob | null = null;
   private name = "";
   private params: UiParams = defaults();
@@ -74,10 +78,15 @@ export class MftPlanner extends HTMLElement {
     if (this.started) return;
     this.started = true;
     this.render();
-    this.client = new KernelClient(() => new Worker(new URL("./worker.ts", import.meta.url), { type: "module" }));
+    // The view draws in its own worker unless it cannot (or `render="page"`).
+    const view = new View(this.$(".view"), this.$(".labels"), (h) => void this.onHit(h), this.getAttribute("render") === "page" ? "page" : undefined);
+    this.viewer = view;
+    this.client = new KernelClient(
+      () => new Worker(new URL("./worker.ts", import.meta.url), { type: "module" }),
+      view.thread === "worker" ? (port) => view.attachPort(port) : null,
+    );
     const cap = Number(this.getAttribute("display-triangles"));
     if (cap > 0) this.client.displayTriangles = cap;
-    this.viewer = new Viewer(this.$(".view"), this.$(".labels"), (h) => void this.onHit(h));
     this.bind();
     this.startRobotPanel();
     this.ready = this.boot();
@@ -185,8 +194,10 @@ export class MftPlanner extends HTMLElement {
   private async openBlob(blob: Blob, name: string, fresh: boolean): Promise<boolean> {
     this.setBusy(true, `Loading ${name}…`);
     try {
-      const { mesh, ms } = await this.client!.load(blob, name, this.loadOptions());
-      this.mesh = mesh;
+      const { mesh, displayKey, ms } = await this.client!.load(blob, name, this.loadOptions());
+      // The page keeps the part without its display buffers (the view has them).
+      const { positions: _p, normals: _n, indices: _i, ...summary } = mesh;
+      this.mesh = summary;
       this.blob = blob;
       this.name = name;
       if (fresh) {
@@ -196,7 +207,7 @@ export class MftPlanner extends HTMLElement {
         this.params.centreHole = null;
         this.setPath(null);
       }
-      this.viewer!.setMesh(mesh);
+      this.viewer!.setMesh(mesh, displayKey);
       this.viewer!.mark(this.params.centre, "centre", 0xe91e63);
       this.showMesh();
       this.syncForm();
@@ -301,7 +312,7 @@ export class MftPlanner extends HTMLElement {
     this.robot = null;
     this.robotError = null;
     this.pathJson = path ? json : null;
-    this.viewer?.setPath(path, this.showFlags());
+    this.viewer?.setPath(path, this.showFlags(), json ?? undefined);
     this.showResult();
     this.robotPanel?.planChanged();
   }

@@ -19,6 +19,7 @@ export function mount(element: HTMLElement, options: PlannerOptions = {}): MftPl
   const p = document.createElement("mft-planner") as MftPlanner;
   if (options.sample) p.setAttribute("sample", options.sample);
   if (options.persist) p.setAttribute("persist", "");
+  if (options.render) p.setAttribute("render", options.render);
   element.append(p);
   return p;
 }

@@ -1,22 +1,45 @@
 // The WebGL view (three.js): the shaded part, boundary loops, numbered
 // edges, passes as lines, normals and tool frames on demand, and picking.
+// The same code runs in the render worker on an OffscreenCanvas (events
+// arrive as messages) or on the page on a plain canvas (ViewServer below).
 import * as THREE from "three";
 import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
 import { LineSegments2 } from "three/examples/jsm/lines/LineSegments2.js";
 import { LineSegmentsGeometry } from "three/examples/jsm/lines/LineSegmentsGeometry.js";
 import { LineMaterial } from "three/examples/jsm/lines/LineMaterial.js";
-import type { MeshView, PathJson } from "./protocol";
+import { EDGE_COLOURS } from "./protocol";
+import type {
+  DisplayMessage,
+  ForwardedEvent,
+  Hit,
+  MeshShape,
+  PathJson,
+  ShowFlags,
+  Vec3,
+  ViewReply,
+  ViewRequest,
+  ViewSize,
+} from "./protocol";
 
 /** Most pass segments drawn as wide lines. */
 const FAT_LINE_SEGMENTS = 3000;
 
-const EDGE_COLOURS = [0xd62728, 0x2ca02c, 0x1f77b4, 0x9467bd, 0xff7f0e, 0x17becf, 0x8c564b, 0xe377c2];
+/** Where the viewer's results go: to the page's picking and edge labels
+ *  (the page makes the labels from the part's edges, the viewer places them). */
+export interface ViewerOutput {
+  hit(h: Hit): void;
+  placed(xy: number[]): void;
+}
 
-export type Hit = { edge: number } | { ray: { origin: [number, number, number]; direction: [number, number, number] } };
+/** What the viewer listens to: the canvas on the page, an EventSurface in the worker. */
+type Surface = Pick<HTMLElement, "addEventListener" | "getBoundingClientRect">;
 
 function passColour(i: number, n: number): THREE.Color {
   return new THREE.Color().setHSL((0.66 * i) / Math.max(1, n - 1), 0.85, 0.45);
 }
+
+const nextFrame: (f: () => void) => number =
+  typeof requestAnimationFrame === "function" ? (f) => requestAnimationFrame(f) : (f) => setTimeout(f, 16) as unknown as number;
 
 export class Viewer {
   readonly renderer: THREE.WebGLRenderer;
@@ -27,25 +50,25 @@ export class Viewer {
   private pathGroup = new THREE.Group();
   private marks = new THREE.Group();
   private edges: { id: number; points: Float32Array; line: THREE.Line }[] = [];
-  private labels: { el: HTMLElement; at: THREE.Vector3 }[] = [];
+  private labelAt: THREE.Vector3[] = [];
   private frame = 0;
   private size = 1;
+  private width = 1;
+  private height = 1;
   private selected: { edge: number | null; edgeB: number | null } = { edge: null, edgeB: null };
-  private resizeObserver: ResizeObserver;
   private passMaterial = new LineMaterial({ vertexColors: true, linewidth: 2.5, worldUnits: false });
   private thinPassMaterial = new THREE.LineBasicMaterial({ vertexColors: true });
 
   constructor(
-    private readonly host: HTMLElement,
-    private readonly labelLayer: HTMLElement,
-    onHit: (hit: Hit) => void,
+    canvas: HTMLCanvasElement | OffscreenCanvas,
+    surface: Surface,
+    private readonly out: ViewerOutput,
+    size: ViewSize,
   ) {
-    this.renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
-    this.renderer.setPixelRatio(Math.min(2, globalThis.devicePixelRatio || 1));
+    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: false, preserveDrawingBuffer: true });
     this.renderer.setClearColor(0xf4f6f8);
-    host.prepend(this.renderer.domElement);
     this.camera.up.set(0, 0, 1);
-    this.controls = new OrbitControls(this.camera, this.renderer.domElement);
+    this.controls = new OrbitControls(this.camera, surface as HTMLElement);
     this.controls.addEventListener("change", () => this.request());
     this.controls.addEventListener("start", () => (this.moved = true));
     this.scene.add(new THREE.HemisphereLight(0xffffff, 0x667788, 1.6));
@@ -53,22 +76,19 @@ export class Viewer {
     sun.position.set(0.3, 0.4, 1);
     this.camera.add(sun);
     this.scene.add(this.camera, this.part, this.pathGroup, this.marks);
-    this.resizeObserver = new ResizeObserver(() => this.resize());
-    this.resizeObserver.observe(host);
-    this.listenForClicks(onHit);
-    this.resize();
+    this.listenForClicks(surface);
+    this.resize(size);
   }
 
-  private listenForClicks(onHit: (hit: Hit) => void): void {
-    const canvas = this.renderer.domElement;
+  private listenForClicks(surface: Surface): void {
     let down: { x: number; y: number } | null = null;
-    canvas.addEventListener("pointerdown", (e) => (down = { x: e.clientX, y: e.clientY }));
-    canvas.addEventListener("pointerup", (e) => {
+    surface.addEventListener("pointerdown", (e) => (down = { x: e.clientX, y: e.clientY }));
+    surface.addEventListener("pointerup", (e) => {
       if (!down || Math.hypot(e.clientX - down.x, e.clientY - down.y) > 4) return;
       down = null;
-      const r = canvas.getBoundingClientRect();
+      const r = surface.getBoundingClientRect();
       const hit = this.hitAt(e.clientX - r.left, e.clientY - r.top, r.width, r.height);
-      if (hit) onHit(hit);
+      if (hit) this.out.hit(hit);
     });
   }
 
@@ -98,18 +118,33 @@ export class Viewer {
   }
 
   /** Screen position (CSS px in the canvas) of a model point. */
-  screenOf(p: [number, number, number]): { x: number; y: number } {
-    const r = this.renderer.domElement.getBoundingClientRect();
+  screenOf(p: Vec3): { x: number; y: number } {
     const v = new THREE.Vector3(...p).project(this.camera);
-    return { x: ((v.x + 1) / 2) * r.width, y: ((1 - v.y) / 2) * r.height };
+    return { x: ((v.x + 1) / 2) * this.width, y: ((1 - v.y) / 2) * this.height };
   }
 
-  setMesh(m: MeshView): void {
+  /** RGBA of the drawn frame in a 3 x 3 window (rows top down) around each CSS point. */
+  pixels(points: { x: number; y: number }[]): number[][] {
+    this.renderer.render(this.scene, this.camera);
+    const gl = this.renderer.getContext();
+    const k = this.renderer.getPixelRatio();
+    const rows = gl.drawingBufferHeight;
+    const buf = new Uint8Array(36);
+    return points.map(({ x, y }) => {
+      const px = Math.round(x * k);
+      const py = Math.round(y * k);
+      gl.readPixels(px - 1, rows - 2 - py, 3, 3, gl.RGBA, gl.UNSIGNED_BYTE, buf);
+      const out: number[] = [];
+      for (let r = 2; r >= 0; r--) out.push(...buf.subarray(r * 12, r * 12 + 12));
+      return out;
+    });
+  }
+
+  setMesh(m: MeshShape): void {
     this.clear(this.part);
     this.clear(this.pathGroup);
     this.clear(this.marks);
-    this.labelLayer.replaceChildren();
-    this.labels = [];
+    this.labelAt = [];
     this.edges = [];
     const g = new THREE.BufferGeometry();
     g.setAttribute("position", new THREE.BufferAttribute(m.positions, 3));
@@ -136,17 +171,13 @@ export class Viewer {
       this.part.add(new THREE.Line(lg, new THREE.LineBasicMaterial({ color: l.kind === "outer" ? 0x333333 : 0x9a6a00 })));
     }
     m.edges.forEach((e, i) => {
+      const colour = EDGE_COLOURS[i % EDGE_COLOURS.length] ?? 0;
       const eg = new THREE.BufferGeometry().setAttribute("position", new THREE.BufferAttribute(e.points, 3));
-      const line = new THREE.Line(eg, new THREE.LineBasicMaterial({ color: EDGE_COLOURS[i % EDGE_COLOURS.length] }));
+      const line = new THREE.Line(eg, new THREE.LineBasicMaterial({ color: colour }));
       this.part.add(line);
       this.edges.push({ id: e.id, points: e.points, line });
       const mid = Math.floor(e.points.length / 6) * 3;
-      const el = document.createElement("span");
-      el.className = "edge-label";
-      el.textContent = `#${e.id}`;
-      el.style.borderColor = `#${(EDGE_COLOURS[i % EDGE_COLOURS.length] ?? 0).toString(16).padStart(6, "0")}`;
-      this.labelLayer.append(el);
-      this.labels.push({ el, at: new THREE.Vector3(e.points[mid], e.points[mid + 1], e.points[mid + 2]) });
+      this.labelAt.push(new THREE.Vector3(e.points[mid], e.points[mid + 1], e.points[mid + 2]));
     });
     this.size = g.boundingSphere.radius || 1;
     this.fit(g.boundingBox);
@@ -160,7 +191,6 @@ export class Viewer {
       (e.line.material as THREE.LineBasicMaterial).linewidth = on ? 3 : 1;
       e.line.renderOrder = on ? 2 : 1;
     }
-    this.labels.forEach((l, i) => l.el.classList.toggle("selected", this.edges[i]?.id === edge || this.edges[i]?.id === edgeB));
     this.clearKind("edge-glow");
     for (const e of this.edges)
       if (e.id === edge || e.id === edgeB) this.marks.add(this.tube(e.points, e.id === edge ? 0xffcc00 : 0x00bcd4, "edge-glow"));
@@ -178,7 +208,7 @@ export class Viewer {
     return m;
   }
 
-  mark(p: [number, number, number] | null, name: string, colour: number): void {
+  mark(p: Vec3 | null, name: string, colour: number): void {
     this.clearKind(name);
     if (p) {
       const s = new THREE.Mesh(new THREE.SphereGeometry(this.size / 80, 16, 12), new THREE.MeshBasicMaterial({ color: colour }));
@@ -193,7 +223,7 @@ export class Viewer {
     for (const o of [...this.marks.children]) if (o.name === name) this.dispose(o), this.marks.remove(o);
   }
 
-  setPath(path: PathJson | null, show: { normals: boolean; frames: boolean }): void {
+  setPath(path: PathJson | null, show: ShowFlags): void {
     this.clear(this.pathGroup);
     if (!path) return this.request();
     const n = path.passes.length;
@@ -222,7 +252,7 @@ export class Viewer {
           if (show.frames) {
             const q = P[Math.min(k + 1, P.length - 1)]!;
             const r = P[Math.max(k - 1, 0)]!;
-            const N = new THREE.Vector3(...(nrm as [number, number, number]));
+            const N = new THREE.Vector3(...(nrm as Vec3));
             const T = new THREE.Vector3(q[0]! - r[0]!, q[1]! - r[1]!, q[2]! - r[2]!);
             T.addScaledVector(N, -T.dot(N)).normalize();
             const V = new THREE.Vector3().crossVectors(N, T);
@@ -271,7 +301,7 @@ export class Viewer {
   }
 
   /** Looks at a point from the current direction. */
-  focus(p: [number, number, number]): void {
+  focus(p: Vec3): void {
     const target = new THREE.Vector3(...p);
     const offset = this.camera.position.clone().sub(this.controls.target).setLength(this.size * 0.8);
     this.controls.target.copy(target);
@@ -301,12 +331,14 @@ export class Viewer {
     this.request();
   }
 
-  private resize(): void {
-    const w = Math.max(1, this.host.clientWidth);
-    const h = Math.max(1, this.host.clientHeight);
-    this.renderer.setSize(w, h, true);
-    this.passMaterial.resolution.set(w, h);
-    this.camera.aspect = w / h;
+  /** The canvas's CSS size and device pixel ratio (the page's CSS sizes the element). */
+  resize({ width, height, dpr }: ViewSize): void {
+    this.width = Math.max(1, width);
+    this.height = Math.max(1, height);
+    this.renderer.setPixelRatio(Math.min(2, dpr || 1));
+    this.renderer.setSize(this.width, this.height, false);
+    this.passMaterial.resolution.set(this.width, this.height);
+    this.camera.aspect = this.width / this.height;
     this.camera.updateProjectionMatrix();
     if (this.fitted && !this.moved) this.fit(this.fitted);
     this.request();
@@ -315,7 +347,7 @@ export class Viewer {
   /** Renders on the next frame (the view only draws when something changed). */
   request(): void {
     if (this.frame) return;
-    this.frame = requestAnimationFrame(() => {
+    this.frame = nextFrame(() => {
       this.frame = 0;
       this.renderer.render(this.scene, this.camera);
       this.placeLabels();
@@ -323,13 +355,14 @@ export class Viewer {
   }
 
   private placeLabels(): void {
-    const w = this.host.clientWidth;
-    const h = this.host.clientHeight;
+    if (this.labelAt.length === 0) return;
     const v = new THREE.Vector3();
-    for (const l of this.labels) {
-      v.copy(l.at).project(this.camera);
-      l.el.style.transform = `translate(${((v.x + 1) / 2) * w}px, ${((1 - v.y) / 2) * h}px) translate(-50%, -50%)`;
+    const xy: number[] = [];
+    for (const at of this.labelAt) {
+      v.copy(at).project(this.camera);
+      xy.push(((v.x + 1) / 2) * this.width, ((1 - v.y) / 2) * this.height);
     }
+    this.out.placed(xy);
   }
 
   /** Frees an object's GPU buffers. Materials are left to the garbage
@@ -344,10 +377,8 @@ export class Viewer {
   }
 
   destroy(): void {
-    this.resizeObserver.disconnect();
     this.controls.dispose();
     this.renderer.dispose();
-    this.renderer.domElement.remove();
   }
 }
 
@@ -357,4 +388,154 @@ function segmentDistance(px: number, py: number, ax: number, ay: number, bx: num
   const l2 = dx * dx + dy * dy;
   const t = l2 > 0 ? Math.max(0, Math.min(1, ((px - ax) * dx + (py - ay) * dy) / l2)) : 0;
   return Math.hypot(px - ax - t * dx, py - ay - t * dy);
+}
+
+type Listener = (e: ForwardedEvent & { preventDefault(): void; stopPropagation(): void }) => void;
+
+/** The canvas as OrbitControls and the click handler see it in the render
+ *  worker: an event target fed with the page's forwarded events, its own
+ *  `ownerDocument` (so the controls' document listeners get them too). */
+export class EventSurface {
+  private listeners = new Map<string, Set<Listener>>();
+  readonly style: Record<string, string> = {};
+  clientWidth = 1;
+  clientHeight = 1;
+
+  get ownerDocument(): EventSurface {
+    return this;
+  }
+
+  addEventListener(type: string, f: Listener): void {
+    let set = this.listeners.get(type);
+    if (!set) this.listeners.set(type, (set = new Set()));
+    set.add(f);
+  }
+
+  removeEventListener(type: string, f: Listener): void {
+    this.listeners.get(type)?.delete(f);
+  }
+
+  dispatch(e: ForwardedEvent): void {
+    const ev = { ...e, pageX: e.clientX, pageY: e.clientY, preventDefault() {}, stopPropagation() {} };
+    for (const f of [...(this.listeners.get(e.type) ?? [])]) f(ev);
+  }
+
+  getBoundingClientRect(): DOMRect {
+    const w = this.clientWidth;
+    const h = this.clientHeight;
+    return { left: 0, top: 0, x: 0, y: 0, width: w, height: h, right: w, bottom: h, toJSON: () => ({}) };
+  }
+
+  setPointerCapture(): void {}
+  releasePointerCapture(): void {}
+  hasPointerCapture(): boolean {
+    return false;
+  }
+  focus(): void {}
+  getRootNode(): EventSurface {
+    return this;
+  }
+}
+
+/**
+ * Drives a Viewer from ViewRequest messages and answers with ViewReply
+ * messages: the render worker's whole body, and the page's fallback view.
+ * Requests run in order; a `setMesh` by key waits for its display buffers
+ * to arrive on the planning worker's port.
+ */
+export class ViewServer {
+  private viewer: Viewer | null = null;
+  private surface: EventSurface | null = null;
+  private queue: Promise<void> = Promise.resolve();
+  private port: MessagePort | null = null;
+  private meshes = new Map<number, MeshShape>();
+  private waiting = new Map<number, (m: MeshShape) => void>();
+  private path: { id: number; path: PathJson | null } = { id: 0, path: null };
+
+  constructor(private readonly post: (r: ViewReply) => void) {}
+
+  receive(req: ViewRequest): void {
+    if (req.op === "port") return this.attach(req.port);
+    this.queue = this.queue.then(() => this.handle(req)).catch((e: unknown) => this.post({ type: "error", message: `view: ${e instanceof Error ? e.message : String(e)}` }));
+  }
+
+  /** The planning worker's port (a fresh one after each cancel). */
+  private attach(port: MessagePort): void {
+    this.port?.close();
+    this.port = port;
+    port.onmessage = (ev: MessageEvent<DisplayMessage>) => {
+      const { key, mesh } = ev.data;
+      for (const k of this.meshes.keys()) if (k < key) this.meshes.delete(k);
+      const w = this.waiting.get(key);
+      if (w) {
+        this.waiting.delete(key);
+        w(mesh);
+      } else this.meshes.set(key, mesh);
+    };
+  }
+
+  private meshFor(key: number): Promise<MeshShape> {
+    const m = this.meshes.get(key);
+    if (m) {
+      this.meshes.delete(key);
+      return Promise.resolve(m);
+    }
+    return new Promise((resolve) => this.waiting.set(key, resolve));
+  }
+
+  private async handle(req: ViewRequest): Promise<void> {
+    if (req.op === "init") return this.init(req);
+    const v = this.viewer;
+    if (!v) throw new Error(`${req.op} before init`);
+    switch (req.op) {
+      case "resize":
+        if (this.surface) [this.surface.clientWidth, this.surface.clientHeight] = [req.width, req.height];
+        return v.resize(req);
+      case "event":
+        return this.surface?.dispatch(req.event);
+      case "setMesh":
+        return v.setMesh("key" in req ? await this.meshFor(req.key) : req.mesh);
+      case "highlight":
+        return v.highlight(req.edge, req.edgeB);
+      case "mark":
+        return v.mark(req.p, req.name, req.colour);
+      case "setPath":
+        if (req.id === 0) return v.setPath(null, req.show);
+        if (req.id !== this.path.id) this.path = { id: req.id, path: req.text !== undefined ? (JSON.parse(req.text) as PathJson) : (req.path ?? null) };
+        return v.setPath(this.path.path, req.show);
+      case "focus":
+        return v.focus(req.p);
+      case "screenOf":
+        return this.post({ type: "answer", id: req.id, value: v.screenOf(req.p) });
+      case "pixels":
+        return this.post({ type: "answer", id: req.id, value: v.pixels(req.points) });
+      case "info":
+        return this.post({ type: "answer", id: req.id, value: this.info(v) });
+      case "destroy":
+        v.destroy();
+        this.port?.close();
+        this.viewer = null;
+        return;
+    }
+  }
+
+  private init(req: Extract<ViewRequest, { op: "init" }>): void {
+    const onPage = typeof HTMLCanvasElement !== "undefined" && req.canvas instanceof HTMLCanvasElement;
+    const surface = onPage ? (req.canvas as HTMLCanvasElement) : (this.surface = new EventSurface());
+    if (this.surface) [this.surface.clientWidth, this.surface.clientHeight] = [req.width, req.height];
+    const out: ViewerOutput = {
+      hit: (hit) => this.post({ type: "hit", hit }),
+      placed: (xy) => this.post({ type: "placed", xy }),
+    };
+    this.viewer = new Viewer(req.canvas, surface as Surface, out, req);
+  }
+
+  private info(v: Viewer): { renderer: string; thread: "worker" | "page" } {
+    const gl = v.renderer.getContext();
+    const ext = gl.getExtension("WEBGL_debug_renderer_info");
+    return {
+      renderer: String(ext ? gl.getParameter(ext.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER)),
+      thread: this.surface ? "worker" : "page",
+    };
+  }
 }

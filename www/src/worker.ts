@@ -3,11 +3,13 @@
 /// <reference lib="webworker" />
 import init, { Planner, capabilities } from "../pkg/mft.js";
 import wasmUrl from "../pkg/mft_bg.wasm?url";
-import type { Reply, Request } from "./protocol";
+import type { Display, DisplayMessage, MeshView, Reply, Request } from "./protocol";
 
 declare const self: DedicatedWorkerGlobalScope;
 
 let ready: Promise<Planner> | null = null;
+/** The render worker's port, when the view draws there. */
+let displayPort: MessagePort | null = null;
 
 function planner(): Promise<Planner> {
   if (!ready) ready = init({ module_or_path: wasmUrl }).then(() => new Planner());
@@ -23,6 +25,18 @@ function message(e: unknown): string {
   return String(e);
 }
 
+/** Sends a loaded part's display buffers where the page asked (transferred,
+ *  never copied) and returns what goes in the reply. */
+function route(mesh: MeshView, display: Display | undefined): unknown {
+  if (!display || display === "reply" || (typeof display === "object" && !displayPort)) return mesh;
+  const { positions, normals, indices, ...summary } = mesh;
+  if (typeof display === "object") {
+    const msg: DisplayMessage = { key: display.key, mesh: { positions, normals, indices, bbox: summary.bbox, loops: summary.loops, edges: summary.edges } };
+    displayPort!.postMessage(msg, [positions.buffer, normals.buffer, indices.buffer] as ArrayBuffer[]);
+  }
+  return summary;
+}
+
 /** Typed arrays inside a value, to transfer instead of copy. */
 function buffers(value: unknown, out: Transferable[] = []): Transferable[] {
   if (ArrayBuffer.isView(value)) out.push(value.buffer as ArrayBuffer);
@@ -33,6 +47,11 @@ function buffers(value: unknown, out: Transferable[] = []): Transferable[] {
 
 self.onmessage = async (ev: MessageEvent<Request>) => {
   const req = ev.data;
+  if (req.op === "display") {
+    displayPort?.close();
+    displayPort = req.port;
+    return;
+  }
   const t0 = performance.now();
   try {
     const p = await planner();
@@ -42,7 +61,7 @@ self.onmessage = async (ev: MessageEvent<Request>) => {
         value = capabilities();
         break;
       case "load":
-        value = p.loadMesh(new Uint8Array(await req.blob.arrayBuffer()), req.name, req.options, req.displayTriangles);
+        value = route(p.loadMesh(new Uint8Array(await req.blob.arrayBuffer()), req.name, req.options, req.displayTriangles) as MeshView, req.display);
         break;
       case "plan":
         value = p.plan(req.kind, req.params, (progress: number, stage: string) =>

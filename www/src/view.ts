@@ -1,0 +1,264 @@
+// The page's side of the 3D view: the canvas, its edge labels and what the
+// element asks of the view. The viewer (viewer.ts) draws in the render
+// worker on an OffscreenCanvas, so the page neither holds the part's big
+// buffers nor runs GL; where a worker cannot draw WebGL the same viewer
+// runs on the page, loaded on demand.
+import { dropThreeGlobal } from "./guard";
+import { EDGE_COLOURS } from "./protocol";
+import type { Hit, MeshBuffers, MeshSummary, PathJson, ShowFlags, Vec3, ViewReply, ViewRequest, ViewSize } from "./protocol";
+import type { ViewServer } from "./viewer";
+
+export type Thread = "worker" | "page";
+
+/** Whether the render worker can draw: OffscreenCanvas with WebGL2 (three.js needs WebGL2). */
+export function workerCanDraw(): boolean {
+  if (typeof OffscreenCanvas === "undefined" || !("transferControlToOffscreen" in HTMLCanvasElement.prototype)) return false;
+  try {
+    const gl = new OffscreenCanvas(1, 1).getContext("webgl2");
+    if (!gl) return false;
+    gl.getExtension("WEBGL_lose_context")?.loseContext();
+    return true;
+  } catch {
+    return false;
+  }
+}
+
+export class View {
+  readonly canvas: HTMLCanvasElement;
+  /** Where the viewer draws. */
+  readonly thread: Thread;
+  private worker: Worker | null = null;
+  private local: Promise<ViewServer> | null = null;
+  private labels: { id: number; el: HTMLElement }[] = [];
+  private asks = new Map<number, (v: unknown) => void>();
+  private nextAsk = 1;
+  private sentPath: { path: PathJson; id: number } | null = null;
+  private nextPath = 1;
+  private resizeObserver: ResizeObserver;
+  private undo: (() => void)[] = [];
+
+  constructor(
+    private readonly host: HTMLElement,
+    private readonly labelLayer: HTMLElement,
+    private readonly onHit: (h: Hit) => void,
+    thread: Thread = workerCanDraw() ? "worker" : "page",
+  ) {
+    this.thread = thread;
+    this.canvas = document.createElement("canvas");
+    host.prepend(this.canvas);
+    const size = this.size();
+    if (thread === "worker") {
+      const offscreen = this.canvas.transferControlToOffscreen();
+      this.worker = new Worker(new URL("./render-worker.ts", import.meta.url), { type: "module" });
+      this.worker.onmessage = (ev: MessageEvent<ViewReply>) => this.reply(ev.data);
+      this.worker.onerror = (ev: ErrorEvent) => {
+        ev.preventDefault();
+        console.error(`render worker failed: ${ev.message || "could not start"}`);
+      };
+      this.send({ op: "init", canvas: offscreen, ...size }, [offscreen]);
+      this.forwardEvents();
+    } else {
+      this.local = import("./viewer").then(({ ViewServer }) => {
+        dropThreeGlobal();
+        return new ViewServer((r) => this.reply(r));
+      });
+      this.send({ op: "init", canvas: this.canvas, ...size });
+    }
+    this.resizeObserver = new ResizeObserver(() => this.send({ op: "resize", ...this.size() }));
+    this.resizeObserver.observe(host);
+  }
+
+  private size(): ViewSize {
+    const width = Math.max(1, this.host.clientWidth);
+    const height = Math.max(1, this.host.clientHeight);
+    this.canvas.style.width = `${width}px`;
+    this.canvas.style.height = `${height}px`;
+    return { width, height, dpr: globalThis.devicePixelRatio || 1 };
+  }
+
+  private send(req: ViewRequest, transfer: Transferable[] = []): void {
+    if (this.worker) this.worker.postMessage(req, transfer);
+    else void this.local!.then((s) => s.receive(req));
+  }
+
+  private reply(r: ViewReply): void {
+    switch (r.type) {
+      case "hit":
+        return this.onHit(r.hit);
+      case "placed":
+        return this.place(r.xy);
+      case "answer": {
+        const f = this.asks.get(r.id);
+        this.asks.delete(r.id);
+        return f?.(r.value);
+      }
+      case "error":
+        return console.error(r.message);
+    }
+  }
+
+  private ask<T>(req: (id: number) => ViewRequest): Promise<T> {
+    const id = this.nextAsk++;
+    return new Promise<T>((resolve) => {
+      this.asks.set(id, resolve as (v: unknown) => void);
+      this.send(req(id));
+    });
+  }
+
+  /** Pointer, wheel and Control-key events of the canvas to the render worker
+   *  (coordinates relative to the canvas); the page keeps pointer capture. */
+  private forwardEvents(): void {
+    const c = this.canvas;
+    const down = new Set<number>();
+    const pointer = (e: PointerEvent | WheelEvent) => {
+      const r = c.getBoundingClientRect();
+      const p = e as PointerEvent;
+      const w = e as WheelEvent;
+      this.send({
+        op: "event",
+        event: {
+          type: e.type,
+          pointerId: p.pointerId,
+          pointerType: p.pointerType,
+          isPrimary: p.isPrimary,
+          button: e.button,
+          buttons: e.buttons,
+          clientX: e.clientX - r.left,
+          clientY: e.clientY - r.top,
+          deltaX: w.deltaX,
+          deltaY: w.deltaY,
+          deltaZ: w.deltaZ,
+          deltaMode: w.deltaMode,
+          ctrlKey: e.ctrlKey,
+          shiftKey: e.shiftKey,
+          metaKey: e.metaKey,
+          altKey: e.altKey,
+        },
+      });
+    };
+    const on = <K extends keyof HTMLElementEventMap>(t: K, f: (e: HTMLElementEventMap[K]) => void, o?: AddEventListenerOptions) => {
+      c.addEventListener(t, f, o);
+      this.undo.push(() => c.removeEventListener(t, f, o));
+    };
+    on("pointerdown", (e) => {
+      c.setPointerCapture(e.pointerId);
+      down.add(e.pointerId);
+      pointer(e);
+    });
+    on("pointermove", (e) => {
+      if (down.has(e.pointerId)) pointer(e);
+    });
+    for (const t of ["pointerup", "pointercancel"] as const)
+      on(t, (e) => {
+        if (!down.delete(e.pointerId)) return;
+        if (c.hasPointerCapture(e.pointerId)) c.releasePointerCapture(e.pointerId);
+        pointer(e);
+      });
+    on(
+      "wheel",
+      (e) => {
+        e.preventDefault();
+        pointer(e);
+      },
+      { passive: false },
+    );
+    on("contextmenu", (e) => e.preventDefault());
+    // The controls watch the Control key to tell a pinch from a Ctrl+wheel.
+    const doc = c.ownerDocument;
+    const key = (e: KeyboardEvent) => {
+      if (e.key === "Control") this.send({ op: "event", event: { type: e.type, key: e.key } });
+    };
+    for (const t of ["keydown", "keyup"] as const) {
+      doc.addEventListener(t, key, { capture: true, passive: true });
+      this.undo.push(() => doc.removeEventListener(t, key, { capture: true }));
+    }
+  }
+
+  /** Shows a part. Its display buffers either came with it (page view) or
+   *  went from the planning worker to the render worker under `key`. */
+  setMesh(m: MeshSummary & Partial<MeshBuffers>, key: number | null): void {
+    this.makeLabels(m);
+    if (key !== null && this.worker) this.send({ op: "setMesh", key });
+    else if (m.positions && m.normals && m.indices) {
+      const mesh = { positions: m.positions, normals: m.normals, indices: m.indices, bbox: m.bbox, loops: m.loops, edges: m.edges };
+      this.send({ op: "setMesh", mesh }, [m.positions.buffer, m.normals.buffer, m.indices.buffer] as ArrayBuffer[]);
+    } else throw new Error(`${m.name}: no display buffers for the view`);
+  }
+
+  /** The planning worker's end of the display channel goes to the render worker. */
+  attachPort(port: MessagePort): void {
+    this.send({ op: "port", port }, [port]);
+  }
+
+  private makeLabels(m: MeshSummary): void {
+    this.labels = m.edges.map((e, i) => {
+      const el = document.createElement("span");
+      el.className = "edge-label";
+      el.textContent = `#${e.id}`;
+      el.style.borderColor = `#${(EDGE_COLOURS[i % EDGE_COLOURS.length] ?? 0).toString(16).padStart(6, "0")}`;
+      el.style.visibility = "hidden";
+      return { id: e.id, el };
+    });
+    this.labelLayer.replaceChildren(...this.labels.map((l) => l.el));
+  }
+
+  private place(xy: number[]): void {
+    this.labels.forEach((l, i) => {
+      const x = xy[2 * i];
+      const y = xy[2 * i + 1];
+      if (x === undefined || y === undefined) return;
+      l.el.style.transform = `translate(${x}px, ${y}px) translate(-50%, -50%)`;
+      l.el.style.visibility = "";
+    });
+  }
+
+  highlight(edge: number | null, edgeB: number | null): void {
+    for (const l of this.labels) l.el.classList.toggle("selected", l.id === edge || l.id === edgeB);
+    this.send({ op: "highlight", edge, edgeB });
+  }
+
+  mark(p: Vec3 | null, name: string, colour: number): void {
+    this.send({ op: "mark", p, name, colour });
+  }
+
+  /** Draws a path (null: none). `text`, the path's JSON, is sent instead of
+   *  the object when given; a path already sent is not sent again. */
+  setPath(path: PathJson | null, show: ShowFlags, text?: string): void {
+    if (!path) return this.send({ op: "setPath", id: 0, show });
+    if (this.sentPath?.path === path) return this.send({ op: "setPath", id: this.sentPath.id, show });
+    const id = this.nextPath++;
+    this.sentPath = { path, id };
+    if (this.worker && text !== undefined) this.send({ op: "setPath", id, text, show });
+    else this.send({ op: "setPath", id, path, show });
+  }
+
+  focus(p: Vec3): void {
+    this.send({ op: "focus", p });
+  }
+
+  /** Screen position (CSS px in the canvas) of a model point, once the view
+   *  has had every earlier request. */
+  screenOf(p: Vec3): Promise<{ x: number; y: number }> {
+    return this.ask((id) => ({ op: "screenOf", id, p }));
+  }
+
+  /** RGBA of the drawn frame, 3 x 3 pixels (rows top down) around each CSS point of the canvas. */
+  pixels(points: { x: number; y: number }[]): Promise<number[][]> {
+    return this.ask((id) => ({ op: "pixels", id, points }));
+  }
+
+  /** The GL renderer string and where the viewer draws. */
+  info(): Promise<{ renderer: string; thread: Thread }> {
+    return this.ask((id) => ({ op: "info", id }));
+  }
+
+  destroy(): void {
+    this.resizeObserver.disconnect();
+    for (const f of this.undo) f();
+    if (this.worker) this.worker.terminate();
+    else this.send({ op: "destroy" });
+    this.asks.clear();
+    this.canvas.remove();
+    this.labelLayer.replaceChildren();
+  }
+}

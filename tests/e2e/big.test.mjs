@@ -58,29 +58,48 @@ after(async () => {
 
 test("1M triangles: load, draw and plan, long main-thread tasks measured", { timeout: 600000 }, async () => {
   await page.waitForTimeout(1000);
-  const since = await page.evaluate(() => performance.now());
+  // MFT_TRACE=1: a Chrome trace of the measured part, to find what the long tasks are.
+  const trace = process.env.MFT_TRACE ? join(results, "big-mesh-trace.json") : null;
+  if (trace) await browser.startTracing(page, { path: trace, categories: ["devtools.timeline", "disabled-by-default-devtools.timeline", "toplevel", "v8.execute", "blink", "gpu", "cc", "viz", "disabled-by-default-v8.cpu_profiler"] });
+  const now = () => page.evaluate(() => performance.now());
+  const since = await now();
   const t0 = Date.now();
   await page.locator("mft-planner").locator("input.open").setInputFiles(file);
   await waitStatus(page, /Loaded wave_1m\.stl/, 300000);
   const loadSeconds = (Date.now() - t0) / 1000;
+  const loaded = await now();
   await page.waitForTimeout(1500); // the first draws of the big buffers
   const caps = await page.evaluate(() => document.querySelector("mft-planner").caps);
   let planSeconds = null;
+  const planning = await now();
   if (caps.raster) {
     const t1 = Date.now();
-    await page.evaluate(() => document.querySelector("mft-planner").plan({ kind: "raster", edge: 1, step: 100, first_offset: 50 }));
+    // Nothing comes back: handing the 3.5 MB path text to the test would itself be a long task on the page.
+    await page.evaluate(async () => {
+      await document.querySelector("mft-planner").plan({ kind: "raster", edge: 1, step: 100, first_offset: 50 });
+    });
     planSeconds = (Date.now() - t1) / 1000;
     await page.waitForTimeout(1000);
   }
   const tasks = await page.evaluate((t) => window.__longTasks.filter((e) => e.start >= t), since);
+  if (trace) await browser.stopTracing();
   const longest = Math.max(0, ...tasks.map((t) => t.duration));
   await page.screenshot({ path: join(results, "08-wave-1m.png") });
-  const report = { triangles: 2 * N * N, loadSeconds, planSeconds, longTasks: tasks.length, longestMs: longest };
-  report.renderer = await page.evaluate(() => {
+  // Each long task with the phase it fell in and its start (ms from the phase's start).
+  const phase = (t) => (t.start >= planning ? ["plan", planning] : t.start >= loaded ? ["draw", loaded] : ["load", since]);
+  const where = tasks.map((t) => `${phase(t)[0]}+${Math.round(t.start - phase(t)[1])}: ${Math.round(t.duration)} ms`);
+  const report = { triangles: 2 * N * N, loadSeconds, planSeconds, longTasks: tasks.length, longestMs: longest, tasks: where };
+  // The view's renderer and thread, from the view itself (render worker or page).
+  const info = await page.evaluate(() => {
+    const v = document.querySelector("mft-planner").viewer;
+    if (v.info) return v.info();
+    // A build from before the render worker (MFT_DIST): the view is on the page.
     const gl = document.createElement("canvas").getContext("webgl2");
-    const info = gl?.getExtension("WEBGL_debug_renderer_info");
-    return info ? gl.getParameter(info.UNMASKED_RENDERER_WEBGL) : "unknown";
+    const ext = gl?.getExtension("WEBGL_debug_renderer_info");
+    return { renderer: ext ? gl.getParameter(ext.UNMASKED_RENDERER_WEBGL) : "unknown", thread: "page" };
   });
+  report.renderer = info.renderer;
+  report.viewThread = info.thread;
   console.log("1M-triangle run:", JSON.stringify(report));
   await writeFile(join(results, "big-mesh.json"), JSON.stringify(report, null, 2));
   assert.deepEqual(errors.filter((e) => !/Failed to load resource/.test(e)), []);

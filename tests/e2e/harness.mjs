@@ -8,7 +8,8 @@ import { fileURLToPath } from "node:url";
 import { chromium } from "playwright-core";
 
 export const repo = fileURLToPath(new URL("../../", import.meta.url));
-export const dist = join(repo, "www/dist");
+/** The built page (MFT_DIST: another build, e.g. to measure an older version). */
+export const dist = process.env.MFT_DIST ?? join(repo, "www/dist");
 export const meshes = join(repo, "../shared/meshes");
 export const results = join(repo, "test-results");
 

@@ -4,9 +4,9 @@
 import { KernelClient, Cancelled } from "./client";
 import { CSS } from "./styles";
 import { FIELDS, checkField, checkRequest, defaults, kernelParams, krlRequest, type UiParams } from "./params";
-import type { Capabilities, Hit, Krl, LoadOptions, MeshSummary, PathJson, PathKind } from "./protocol";
+import type { Capabilities, Hit, Krl, LoadOptions, MeshSummary, PathInfo, PathJson, PathKind } from "./protocol";
 import { SessionStore } from "./session";
-import { baseName, download, stats, toCsv } from "./exports";
+import { baseName, download, toCsv } from "./exports";
 import { View } from "./view";
 import { bridgeUrl, RobotPanel, ROBOT_HTML, type ToolPose } from "./robot";
 
@@ -61,7 +61,10 @@ export class MftPlanner extends HTMLElement {
   private name = "";
   private params: UiParams = defaults();
   private pathJson: string | null = null;
-  private path: PathJson | null = null;
+  /** What the page shows of the current path (the view parses the path, not the page). */
+  private pathInfo: PathInfo | null = null;
+  private parsedPath: PathJson | null = null;
+  private pathShown = 0;
   private mode: Mode = "edge";
   private busy = false;
   private started = false;
@@ -119,7 +122,7 @@ export class MftPlanner extends HTMLElement {
         if (s.units) this.$<HTMLSelectElement>("#units").value = s.units;
         if (await this.openBlob(s.blob, s.name, false)) {
           if (s.pathJson) {
-            this.showPath(s.pathJson, "restored");
+            await this.showPath(s.pathJson, "restored");
             void this.updateRobot();
           }
           this.status(`Restored the last session: ${s.name}`);
@@ -205,7 +208,7 @@ export class MftPlanner extends HTMLElement {
         this.params.edgeB = null;
         this.params.centre = null;
         this.params.centreHole = null;
-        this.setPath(null);
+        this.clearPath();
       }
       this.viewer!.setMesh(mesh, displayKey);
       this.viewer!.mark(this.params.centre, "centre", 0xe91e63);
@@ -277,10 +280,10 @@ export class MftPlanner extends HTMLElement {
         bar.value = f;
         this.$(".stage").textContent = stage;
       });
-      this.showPath(json, `${fmt(ms / 1000, 2)} s`);
+      await this.showPath(json, `${fmt(ms / 1000, 2)} s`);
       void this.store?.saveState({ params: this.params, pathJson: json });
       await this.updateRobot();
-      this.emit("mft-plan-done", { json, stats: this.path ? stats(this.path) : null, ms });
+      this.emit("mft-plan-done", { json, stats: this.pathInfo?.stats ?? null, ms });
       return json;
     } catch (e) {
       if (e instanceof Cancelled) {
@@ -297,24 +300,41 @@ export class MftPlanner extends HTMLElement {
     }
   }
 
-  private showPath(json: string, how: string): void {
+  /** Shows a path from its JSON text: the view draws it and answers its summary. */
+  private async showPath(json: string, how: string): Promise<void> {
+    const shown = ++this.pathShown;
     try {
-      this.setPath(JSON.parse(json) as PathJson, json);
-      const n = this.path!.passes.length;
-      this.status(`Planned ${this.path!.kind}: ${n} ${n === 1 ? "pass" : "passes"} (${how})`);
+      const info = await this.viewer!.showPath(json, this.showFlags());
+      if (shown !== this.pathShown || !info) return;
+      this.setPath(json, info);
+      const n = info.stats.passes;
+      this.status(`Planned ${info.kind}: ${n} ${n === 1 ? "pass" : "passes"} (${how})`);
     } catch (e) {
       this.fail("plan", e);
     }
   }
 
-  private setPath(path: PathJson | null, json: string | null = null): void {
-    this.path = path;
+  /** Forgets the path (and clears it from the view). */
+  private clearPath(): void {
+    ++this.pathShown;
+    void this.viewer?.showPath(null, this.showFlags());
+    this.setPath(null, null);
+  }
+
+  private setPath(json: string | null, info: PathInfo | null): void {
+    this.pathInfo = info;
+    this.parsedPath = null;
     this.robot = null;
     this.robotError = null;
-    this.pathJson = path ? json : null;
-    this.viewer?.setPath(path, this.showFlags(), json ?? undefined);
+    this.pathJson = json;
     this.showResult();
     this.robotPanel?.planChanged();
+  }
+
+  /** The current path, parsed on first use (the page itself needs only its summary). */
+  get path(): PathJson | null {
+    if (!this.parsedPath && this.pathJson) this.parsedPath = JSON.parse(this.pathJson) as PathJson;
+    return this.parsedPath;
   }
 
   /** The "Robot" panel, when the page is served by mft-bridge (`#token=` or `?bridge=ws://…`, or the `bridge` attribute). */
@@ -523,7 +543,7 @@ export class MftPlanner extends HTMLElement {
         if (!err) {
           this.params.values[f.key] = el.value.trim() === "" ? null : Number(el.value);
           void this.store?.saveState({ params: this.params });
-          if (f.group === "motion" && this.path) {
+          if (f.group === "motion" && this.pathJson) {
             clearTimeout(this.robotTimer);
             this.robotTimer = window.setTimeout(() => void this.updateRobot(), 400);
           }
@@ -537,7 +557,7 @@ export class MftPlanner extends HTMLElement {
     this.$(".cancel").addEventListener("click", () => this.cancel());
     this.$(".message .close").addEventListener("click", () => this.hideMessage());
     for (const c of [".show-normals", ".show-frames"])
-      this.$(c).addEventListener("change", () => this.viewer?.setPath(this.path, this.showFlags()));
+      this.$(c).addEventListener("change", () => this.viewer?.restyle(this.showFlags()));
     this.$(".export-json").addEventListener("click", () => {
       if (this.pathJson) download(this.root, `${baseName(this.name)}.path.json`, this.pathJson, "application/json");
     });
@@ -627,11 +647,11 @@ export class MftPlanner extends HTMLElement {
 
   private showResult(): void {
     const dl = this.$(".result");
-    const path = this.path;
+    const path = this.pathInfo;
     ["export-krl", "export-json", "export-csv"].forEach((c) => (this.$<HTMLButtonElement>(`.${c}`).disabled = !path || this.busy));
     if (!path) dl.innerHTML = "<dt>No plan yet</dt><dd></dd>";
     else {
-      const s = stats(path);
+      const s = path.stats;
       dl.innerHTML = html`<dt>Kind</dt><dd>${path.kind}</dd><dt>Passes</dt><dd>${s.passes}</dd><dt>Segments</dt><dd>${s.segments}</dd>
         <dt>Points</dt><dd>${s.points.toLocaleString("en-GB")}</dd><dt>Length</dt><dd>${fmt(s.length / 1000, 3)} m</dd>
         <dt>Cycle time</dt><dd>${this.robot ? fmt(this.robot.cycleTime, 1) + " s" : s.cycleTime !== null ? fmt(s.cycleTime, 1) + " s" : this.robotError ? "— (no robot program)" : "…"}</dd>
@@ -639,7 +659,7 @@ export class MftPlanner extends HTMLElement {
     }
     const items: { text: string; kind: "warning" | "repair"; at?: [number, number, number] }[] = [];
     for (const w of this.mesh?.warnings ?? []) items.push({ text: w, kind: "warning" });
-    for (const w of path?.warnings ?? []) items.push(this.pathWarning(w, path!));
+    for (const w of path?.warnings ?? []) items.push({ ...w, kind: "warning" });
     if (this.robotError) items.push({ text: `Robot program: ${this.robotError}`, kind: "warning" });
     for (const w of this.robot?.warnings ?? []) items.push(this.robotWarning(w));
     for (const r of this.mesh?.repairs ?? []) items.push({ text: r, kind: "repair" });
@@ -662,20 +682,6 @@ export class MftPlanner extends HTMLElement {
     return { text: w, kind: "warning" };
   }
 
-  /** A path warning as text and, when it names a pass or point, where it is. */
-  private pathWarning(w: unknown, path: PathJson): { text: string; kind: "warning"; at?: [number, number, number] } {
-    if (typeof w === "string") {
-      const m = /pass (\d+)/i.exec(w);
-      const pass = m ? path.passes.find((p) => p.index === Number(m[1])) : undefined;
-      const pt = pass?.segments[0]?.points[0];
-      return { text: w, kind: "warning", at: pt as [number, number, number] | undefined };
-    }
-    const o = (w ?? {}) as { message?: string; point?: [number, number, number]; pass?: number };
-    const pass = o.pass !== undefined ? path.passes.find((p) => p.index === o.pass) : undefined;
-    const at = o.point ?? (pass?.segments[0]?.points[0] as [number, number, number] | undefined);
-    return { text: o.message ?? JSON.stringify(w), kind: "warning", at };
-  }
-
   private setBusy(b: boolean, text?: string): void {
     this.busy = b;
     this.$<HTMLButtonElement>(".plan").disabled = b;
@@ -686,7 +692,7 @@ export class MftPlanner extends HTMLElement {
   }
 
   private showResultButtons(): void {
-    ["export-krl", "export-json", "export-csv"].forEach((c) => (this.$<HTMLButtonElement>(`.${c}`).disabled = !this.path || this.busy));
+    ["export-krl", "export-json", "export-csv"].forEach((c) => (this.$<HTMLButtonElement>(`.${c}`).disabled = !this.pathJson || this.busy));
     this.robotPanel?.planChanged();
   }
 

@@ -1,15 +1,9 @@
 // Path statistics, CSV of the path points, and file downloads.
-import type { PathJson } from "./protocol";
+import type { PathInfo, PathJson, Vec3 } from "./protocol";
 
-export interface Stats {
-  passes: number;
-  segments: number;
-  points: number;
-  /** Length along the passes, mm. */
-  length: number;
-  /** Cycle time from the linked toolpath, s (null when the path is not timed). */
-  cycleTime: number | null;
-}
+/** `length`: along the passes, mm; `cycleTime`: from the linked toolpath, s
+ *  (null when the path is not timed). */
+export type Stats = PathInfo["stats"];
 
 function dist(a: number[], b: number[]): number {
   return Math.hypot((a[0] ?? 0) - (b[0] ?? 0), (a[1] ?? 0) - (b[1] ?? 0), (a[2] ?? 0) - (b[2] ?? 0));
@@ -28,6 +22,26 @@ export function stats(path: PathJson): Stats {
   const poses = path.toolpath?.poses;
   const cycleTime = poses && poses.length > 0 ? poses[poses.length - 1]!.t - poses[0]!.t : null;
   return { passes: path.passes.length, segments, points, length, cycleTime };
+}
+
+/** What the page shows of a path: worked out where the path is parsed
+ *  (the view), so the page's thread need not parse a big path. */
+export function pathInfo(path: PathJson): PathInfo {
+  return { kind: path.kind, stats: stats(path), warnings: (path.warnings ?? []).map((w) => pathWarning(w, path)) };
+}
+
+/** A path warning as text and, when it names a pass or point, where it is. */
+function pathWarning(w: unknown, path: PathJson): { text: string; at?: Vec3 } {
+  if (typeof w === "string") {
+    const m = /pass (\d+)/i.exec(w);
+    const pass = m ? path.passes.find((p) => p.index === Number(m[1])) : undefined;
+    const pt = pass?.segments[0]?.points[0];
+    return { text: w, at: pt as Vec3 | undefined };
+  }
+  const o = (w ?? {}) as { message?: string; point?: Vec3; pass?: number };
+  const pass = o.pass !== undefined ? path.passes.find((p) => p.index === o.pass) : undefined;
+  const at = o.point ?? (pass?.segments[0]?.points[0] as Vec3 | undefined);
+  return { text: o.message ?? JSON.stringify(w), at };
 }
 
 /** One line a path point: pass, segment, index, position, normal, face. */

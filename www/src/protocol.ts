@@ -155,6 +155,13 @@ export interface ForwardedEvent {
   altKey?: boolean;
 }
 
+/** A path's summary for the page (exports.ts `pathInfo`). */
+export interface PathInfo {
+  kind: PathKind;
+  stats: { passes: number; segments: number; points: number; length: number; cycleTime: number | null };
+  warnings: { text: string; at?: Vec3 }[];
+}
+
 export interface ViewSize {
   width: number;
   height: number;
@@ -172,8 +179,9 @@ export type ViewRequest =
   | { op: "setMesh"; mesh: MeshShape }
   | { op: "highlight"; edge: number | null; edgeB: number | null }
   | { op: "mark"; p: Vec3 | null; name: string; colour: number }
-  /** A path the view has had (same `id`) is not sent again; `text` is the path JSON. */
-  | { op: "setPath"; id: number; path?: PathJson | null; text?: string; show: ShowFlags }
+  /** Draws path `id` (0: none); a path the view has had (same `id`) is not
+   *  sent again. `text` is the path JSON; with `ask` the view answers its PathInfo. */
+  | { op: "setPath"; id: number; path?: PathJson; text?: string; show: ShowFlags; ask?: number }
   | { op: "focus"; p: Vec3 }
   | { op: "screenOf"; id: number; p: Vec3 }
   | { op: "pixels"; id: number; points: { x: number; y: number }[] }
@@ -185,4 +193,4 @@ export type ViewReply =
   /** Label positions, x and y per label in CSS px, after each frame. */
   | { type: "placed"; xy: number[] }
   | { type: "answer"; id: number; value: unknown }
-  | { type: "error"; message: string };
+  | { type: "error"; id?: number; message: string };

@@ -1,6 +1,7 @@
 // The last session (mesh bytes, parameters, plan) kept in IndexedDB so a
-// reload opens where the user left off. The mesh and the small state are
-// stored apart, so saving a parameter never copies the mesh bytes again.
+// reload opens where the user left off. The mesh, the parameters and the
+// plan are stored apart, so saving a parameter never copies the mesh bytes
+// or a big plan again.
 import type { UiParams } from "./params";
 
 export interface Session {
@@ -22,6 +23,12 @@ interface MeshRecord {
 interface StateRecord {
   params: UiParams | null;
   pathJson: string | null;
+}
+
+/** The parameters record (older versions kept the plan in it too). */
+interface ParamsRecord {
+  params: UiParams | null;
+  pathJson?: string | null;
 }
 
 const DB = "mft-planner";
@@ -58,9 +65,10 @@ export class SessionStore {
   async load(): Promise<Session | null> {
     try {
       const mesh = await run("readonly", (st) => st.get(`${this.key}:mesh`) as IDBRequest<MeshRecord | undefined>);
-      const state = await run("readonly", (st) => st.get(`${this.key}:state`) as IDBRequest<StateRecord | undefined>);
+      const state = await run("readonly", (st) => st.get(`${this.key}:state`) as IDBRequest<ParamsRecord | undefined>);
+      const path = await run("readonly", (st) => st.get(`${this.key}:path`) as IDBRequest<string | null | undefined>);
       if (!mesh || !(mesh.blob instanceof Blob)) return null;
-      this.state = state ?? this.state;
+      this.state = { params: state?.params ?? null, pathJson: path !== undefined ? path : (state?.pathJson ?? null) };
       return { ...mesh, params: this.state.params, pathJson: this.state.pathJson };
     } catch {
       return null;
@@ -73,10 +81,15 @@ export class SessionStore {
     await this.saveState({ params, pathJson: null });
   }
 
-  /** Parameters and/or the plan; the mesh stays as stored. */
+  /** Parameters and/or the plan; the mesh stays as stored, and the plan
+   *  is written only when it is given. */
   async saveState(part: Partial<StateRecord>): Promise<void> {
     this.state = { ...this.state, ...part };
-    const rec = structuredClone(this.state);
-    await run("readwrite", (st) => st.put(rec, `${this.key}:state`)).catch(() => undefined);
+    const rec: ParamsRecord = { params: structuredClone(this.state.params) };
+    const path = part.pathJson;
+    await run("readwrite", (st) => {
+      if (path !== undefined) st.put(path, `${this.key}:path`);
+      return st.put(rec, `${this.key}:state`);
+    }).catch(() => undefined);
   }
 }

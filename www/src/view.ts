@@ -5,7 +5,7 @@
 // runs on the page, loaded on demand.
 import { dropThreeGlobal } from "./guard";
 import { EDGE_COLOURS } from "./protocol";
-import type { Hit, MeshBuffers, MeshSummary, PathJson, ShowFlags, Vec3, ViewReply, ViewRequest, ViewSize } from "./protocol";
+import type { Hit, MeshBuffers, MeshSummary, PathInfo, PathJson, ShowFlags, Vec3, ViewReply, ViewRequest, ViewSize } from "./protocol";
 import type { ViewServer } from "./viewer";
 
 export type Thread = "worker" | "page";
@@ -30,10 +30,12 @@ export class View {
   private worker: Worker | null = null;
   private local: Promise<ViewServer> | null = null;
   private labels: { id: number; el: HTMLElement }[] = [];
-  private asks = new Map<number, (v: unknown) => void>();
+  private asks = new Map<number, { resolve: (v: unknown) => void; reject: (e: Error) => void }>();
   private nextAsk = 1;
   private sentPath: { path: PathJson; id: number } | null = null;
   private nextPath = 1;
+  /** The path drawn (0: none). */
+  private shownPath = 0;
   private resizeObserver: ResizeObserver;
   private undo: (() => void)[] = [];
 
@@ -90,17 +92,23 @@ export class View {
       case "answer": {
         const f = this.asks.get(r.id);
         this.asks.delete(r.id);
-        return f?.(r.value);
+        return f?.resolve(r.value);
       }
       case "error":
+        // A request that failed fails its caller; others are reported.
+        if (r.id !== undefined && this.asks.has(r.id)) {
+          const f = this.asks.get(r.id)!;
+          this.asks.delete(r.id);
+          return f.reject(new Error(r.message));
+        }
         return console.error(r.message);
     }
   }
 
   private ask<T>(req: (id: number) => ViewRequest): Promise<T> {
     const id = this.nextAsk++;
-    return new Promise<T>((resolve) => {
-      this.asks.set(id, resolve as (v: unknown) => void);
+    return new Promise<T>((resolve, reject) => {
+      this.asks.set(id, { resolve: resolve as (v: unknown) => void, reject });
       this.send(req(id));
     });
   }
@@ -221,15 +229,31 @@ export class View {
     this.send({ op: "mark", p, name, colour });
   }
 
-  /** Draws a path (null: none). `text`, the path's JSON, is sent instead of
-   *  the object when given; a path already sent is not sent again. */
-  setPath(path: PathJson | null, show: ShowFlags, text?: string): void {
-    if (!path) return this.send({ op: "setPath", id: 0, show });
-    if (this.sentPath?.path === path) return this.send({ op: "setPath", id: this.sentPath.id, show });
-    const id = this.nextPath++;
-    this.sentPath = { path, id };
-    if (this.worker && text !== undefined) this.send({ op: "setPath", id, text, show });
-    else this.send({ op: "setPath", id, path, show });
+  /** Draws a path from its JSON text (null: none) and resolves to what the
+   *  page shows of it: the view parses it, not the page. */
+  showPath(text: string | null, show: ShowFlags): Promise<PathInfo | null> {
+    const id = text === null ? 0 : this.nextPath++;
+    this.shownPath = id;
+    this.sentPath = null;
+    return this.ask((ask) => (text === null ? { op: "setPath", id, show, ask } : { op: "setPath", id, text, show, ask }));
+  }
+
+  /** Draws a path object (null: none); one already sent is not sent again. */
+  setPath(path: PathJson | null, show: ShowFlags): void {
+    if (!path) {
+      this.shownPath = 0;
+      return this.send({ op: "setPath", id: 0, show });
+    }
+    const fresh = this.sentPath?.path !== path;
+    if (fresh) this.sentPath = { path, id: this.nextPath++ };
+    const id = this.sentPath!.id;
+    this.shownPath = id;
+    this.send(fresh ? { op: "setPath", id, path, show } : { op: "setPath", id, show });
+  }
+
+  /** Draws the current path again with other glyphs. */
+  restyle(show: ShowFlags): void {
+    this.send({ op: "setPath", id: this.shownPath, show });
   }
 
   focus(p: Vec3): void {

@@ -8,6 +8,7 @@ import { LineSegments2 } from "three/examples/jsm/lines/LineSegments2.js";
 import { LineSegmentsGeometry } from "three/examples/jsm/lines/LineSegmentsGeometry.js";
 import { LineMaterial } from "three/examples/jsm/lines/LineMaterial.js";
 import { EDGE_COLOURS } from "./protocol";
+import { pathInfo } from "./exports";
 import type {
   DisplayMessage,
   ForwardedEvent,
@@ -456,7 +457,11 @@ export class ViewServer {
 
   receive(req: ViewRequest): void {
     if (req.op === "port") return this.attach(req.port);
-    this.queue = this.queue.then(() => this.handle(req)).catch((e: unknown) => this.post({ type: "error", message: `view: ${e instanceof Error ? e.message : String(e)}` }));
+    // The caller waiting on an answer (if any) gets the error.
+    const id = req.op === "setPath" ? req.ask : req.op === "screenOf" || req.op === "pixels" || req.op === "info" ? req.id : undefined;
+    this.queue = this.queue
+      .then(() => this.handle(req))
+      .catch((e: unknown) => this.post({ type: "error", id, message: `view: ${e instanceof Error ? e.message : String(e)}` }));
   }
 
   /** The planning worker's port (a fresh one after each cancel). */
@@ -499,10 +504,14 @@ export class ViewServer {
         return v.highlight(req.edge, req.edgeB);
       case "mark":
         return v.mark(req.p, req.name, req.colour);
-      case "setPath":
-        if (req.id === 0) return v.setPath(null, req.show);
-        if (req.id !== this.path.id) this.path = { id: req.id, path: req.text !== undefined ? (JSON.parse(req.text) as PathJson) : (req.path ?? null) };
-        return v.setPath(this.path.path, req.show);
+      case "setPath": {
+        if (req.id !== 0 && req.id !== this.path.id)
+          this.path = { id: req.id, path: req.text !== undefined ? (JSON.parse(req.text) as PathJson) : (req.path ?? null) };
+        const path = req.id === 0 ? null : this.path.path;
+        v.setPath(path, req.show);
+        if (req.ask !== undefined) this.post({ type: "answer", id: req.ask, value: path ? pathInfo(path) : null });
+        return;
+      }
       case "focus":
         return v.focus(req.p);
       case "screenOf":

@@ -1,13 +1,13 @@
-// A 1,000,000-triangle STL loads, draws and plans in the page; the
-// main-thread long tasks (PerformanceObserver "longtask") are measured and
-// written to test-results/big-mesh.json for BENCHMARKS.md (speed is
-// reported, not asserted: see notes there).
+// A 1,000,000-triangle STL loads, draws and plans in the page with no
+// main-thread task over 100 ms (PerformanceObserver "longtask"; issue 5):
+// the figures go to test-results/big-mesh.json (notes/bench-web-view.md).
+// The view is orbited by a mouse drag while the plan runs.
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { existsSync } from "node:fs";
 import { writeFile } from "node:fs/promises";
 import { join } from "node:path";
-import { launch, serve, openPage, waitStatus, results } from "./harness.mjs";
+import { launch, serve, openPage, waitStatus, pageXY, results } from "./harness.mjs";
 
 const N = 708; // grid cells a side: 2 * 708² = 1,002,528 triangles
 const file = join(results, "wave_1m.stl");
@@ -56,7 +56,7 @@ after(async () => {
   await server?.close();
 });
 
-test("1M triangles: load, draw and plan, long main-thread tasks measured", { timeout: 600000 }, async () => {
+test("1M triangles: load, draw and plan with no main-thread task over 100 ms", { timeout: 600000 }, async () => {
   await page.waitForTimeout(1000);
   // MFT_TRACE=1: a Chrome trace of the measured part, to find what the long tasks are.
   const trace = process.env.MFT_TRACE ? join(results, "big-mesh-trace.json") : null;
@@ -71,13 +71,28 @@ test("1M triangles: load, draw and plan, long main-thread tasks measured", { tim
   await page.waitForTimeout(1500); // the first draws of the big buffers
   const caps = await page.evaluate(() => document.querySelector("mft-planner").caps);
   let planSeconds = null;
+  let orbit = null;
   const planning = await now();
   if (caps.raster) {
     const t1 = Date.now();
     // Nothing comes back: handing the 3.5 MB path text to the test would itself be a long task on the page.
-    await page.evaluate(async () => {
+    const plan = page.evaluate(async () => {
+      window.__planned = false;
       await document.querySelector("mft-planner").plan({ kind: "raster", edge: 1, step: 100, first_offset: 50 });
+      window.__planned = true;
     });
+    // Orbit while it plans: a corner of the part moves on the screen.
+    const corner = await page.evaluate(() => document.querySelector("mft-planner").mesh.bbox[0]);
+    const before = await pageXY(page, corner);
+    const box = await page.locator("mft-planner").locator("canvas").boundingBox();
+    const [x, y] = [box.x + box.width / 2, box.y + box.height / 2];
+    await page.mouse.move(x, y);
+    await page.mouse.down();
+    await page.mouse.move(x + 120, y + 30, { steps: 6 });
+    await page.mouse.up();
+    const after = await pageXY(page, corner);
+    orbit = { movedPx: Math.round(Math.hypot(after.x - before.x, after.y - before.y)), duringPlan: !(await page.evaluate(() => window.__planned)) };
+    await plan;
     planSeconds = (Date.now() - t1) / 1000;
     await page.waitForTimeout(1000);
   }
@@ -88,7 +103,7 @@ test("1M triangles: load, draw and plan, long main-thread tasks measured", { tim
   // Each long task with the phase it fell in and its start (ms from the phase's start).
   const phase = (t) => (t.start >= planning ? ["plan", planning] : t.start >= loaded ? ["draw", loaded] : ["load", since]);
   const where = tasks.map((t) => `${phase(t)[0]}+${Math.round(t.start - phase(t)[1])}: ${Math.round(t.duration)} ms`);
-  const report = { triangles: 2 * N * N, loadSeconds, planSeconds, longTasks: tasks.length, longestMs: longest, tasks: where };
+  const report = { triangles: 2 * N * N, loadSeconds, planSeconds, longTasks: tasks.length, longestMs: longest, tasks: where, orbit };
   // The view's renderer and thread, from the view itself (render worker or page).
   const info = await page.evaluate(() => {
     const v = document.querySelector("mft-planner").viewer;
@@ -103,6 +118,8 @@ test("1M triangles: load, draw and plan, long main-thread tasks measured", { tim
   console.log("1M-triangle run:", JSON.stringify(report));
   await writeFile(join(results, "big-mesh.json"), JSON.stringify(report, null, 2));
   assert.deepEqual(errors.filter((e) => !/Failed to load resource/.test(e)), []);
+  if (orbit) assert.ok(orbit.movedPx > 20, `a drag orbits the view (the corner moved ${orbit.movedPx} px)`);
+  assert.ok(longest < 100, `longest main-thread task ${longest} ms (${where.join(", ")})`);
 });
 
 test("cancel stops a running plan; the restarted worker plans again", { timeout: 600000 }, async () => {

@@ -1,0 +1,103 @@
+// The 3D view in its render worker (OffscreenCanvas) and, where a worker
+// cannot draw, on the page with the same viewer: orbit and zoom by
+// forwarded events, picking, passes drawn, no display buffers on the page.
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import { launch, serve, openPage, waitStatus, canvasPixels, pageXY } from "./harness.mjs";
+
+let browser, server, page, errors;
+
+before(async () => {
+  server = await serve();
+  browser = await launch();
+  const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  ({ page, errors } = await openPage(context, server.url));
+  await waitStatus(page, /Loaded winglet_holes\.stl|Restored/);
+});
+
+after(async () => {
+  await browser?.close();
+  await server?.close();
+});
+
+/** Distance on the screen between two model points. */
+async function spread(a, b) {
+  const [p, q] = [await pageXY(page, a), await pageXY(page, b)];
+  return Math.hypot(p.x - q.x, p.y - q.y);
+}
+
+const bbox = () => page.evaluate(() => document.querySelector("mft-planner").mesh.bbox);
+
+test("the view draws in a render worker; the page holds no display buffers", async () => {
+  const state = await page.evaluate(async () => {
+    const el = document.querySelector("mft-planner");
+    return { thread: el.viewer.thread, info: await el.viewer.info(), keys: Object.keys(el.mesh), three: "__THREE__" in window };
+  });
+  assert.equal(state.thread, "worker");
+  assert.equal(state.info.thread, "worker");
+  assert.match(state.info.renderer, /\S/);
+  for (const k of ["positions", "normals", "indices"]) assert.ok(!state.keys.includes(k), `no ${k} on the page`);
+  assert.ok(state.keys.includes("edges"));
+  assert.equal(state.three, false, "three.js is not loaded on the page");
+});
+
+test("wheel zooms and a right-drag pans the view through the worker", async () => {
+  const [lo, hi] = await bbox();
+  const box = await page.locator("mft-planner").locator("canvas").boundingBox();
+  const [x, y] = [box.x + box.width / 2, box.y + box.height / 2];
+  const d0 = await spread(lo, hi);
+  await page.mouse.move(x, y);
+  await page.mouse.wheel(0, -400);
+  await page.waitForTimeout(200);
+  const d1 = await spread(lo, hi);
+  assert.ok(d1 > d0 * 1.1, `zoomed in: ${d0.toFixed(0)} px -> ${d1.toFixed(0)} px`);
+  const c0 = await pageXY(page, lo);
+  await page.mouse.down({ button: "right" });
+  await page.mouse.move(x + 100, y + 50, { steps: 5 });
+  await page.mouse.up({ button: "right" });
+  const c1 = await pageXY(page, lo);
+  const dx = c1.x - c0.x;
+  const dy = c1.y - c0.y;
+  assert.ok(Math.abs(dx - 100) < 25 && Math.abs(dy - 50) < 25, `panned with the pointer: moved ${dx.toFixed(0)}, ${dy.toFixed(0)} px`);
+  assert.ok(Math.abs((await spread(lo, hi)) - d1) < d1 * 0.05, "a pan keeps the scale");
+});
+
+test("without a render worker the same view draws on the page: pick, plan, pixels", async () => {
+  await page.evaluate(() => {
+    document.querySelector("mft-planner").remove();
+    const el = document.createElement("mft-planner");
+    el.setAttribute("render", "page");
+    el.setAttribute("sample", "samples/winglet_holes.stl");
+    el.style.height = "100vh";
+    el.style.display = "block";
+    document.body.append(el);
+  });
+  await waitStatus(page, /Loaded winglet_holes\.stl/);
+  const info = await page.evaluate(() => document.querySelector("mft-planner").viewer.info());
+  assert.equal(info.thread, "page");
+  // Click the middle of edge #2.
+  const mid = await page.evaluate(() => {
+    const e = document.querySelector("mft-planner").mesh.edges[1];
+    const k = Math.floor(e.points.length / 6) * 3;
+    return [e.points[k], e.points[k + 1], e.points[k + 2]];
+  });
+  const at = await pageXY(page, mid);
+  await page.mouse.click(at.x, at.y);
+  await page.waitForFunction(() => document.querySelector("mft-planner").shadowRoot.querySelector("#edge").value === "2");
+  const caps = await page.evaluate(() => document.querySelector("mft-planner").caps);
+  if (!caps.raster) return;
+  const path = await page.evaluate(async () => JSON.parse(await document.querySelector("mft-planner").plan({ kind: "raster", edge: 2, step: 60 })));
+  const pts = path.passes.flatMap((p) => p.segments.flatMap((s) => s.points.filter((_, i) => i % 7 === 3))).slice(0, 40);
+  const xy = [];
+  for (const p of pts) {
+    const q = await pageXY(page, p);
+    xy.push({ x: q.cx, y: q.cy });
+  }
+  const withPath = await canvasPixels(page, xy);
+  await page.evaluate(() => document.querySelector("mft-planner").viewer.setPath(null, { normals: false, frames: false }));
+  const without = await canvasPixels(page, xy);
+  const changed = withPath.filter((c, i) => c.some((v, k) => Math.abs(v - without[i][k]) > 30)).length;
+  assert.ok(changed > pts.length * 0.8, `${changed} of ${pts.length} pass pixels changed`);
+  assert.equal(await page.evaluate(() => "__THREE__" in window), false, "three.js leaves no global on the page");
+  assert.deepEqual(errors.filter((e) => !/Failed to load resource/.test(e)), []);
+});

@@ -68,6 +68,9 @@ test("1M triangles: load, draw and plan with no main-thread task over 100 ms", {
   await waitStatus(page, /Loaded wave_1m\.stl/, 300000);
   const loadSeconds = (Date.now() - t0) / 1000;
   const loaded = await now();
+  // Drawn: the view answers a pixel read once it has drawn the part (requests run in order).
+  await page.evaluate(() => document.querySelector("mft-planner").viewer.pixels?.([{ x: 2, y: 2 }]));
+  const drawSeconds = (Date.now() - t0) / 1000;
   await page.waitForTimeout(1500); // the first draws of the big buffers
   const caps = await page.evaluate(() => document.querySelector("mft-planner").caps);
   let planSeconds = null;
@@ -103,7 +106,7 @@ test("1M triangles: load, draw and plan with no main-thread task over 100 ms", {
   // Each long task with the phase it fell in and its start (ms from the phase's start).
   const phase = (t) => (t.start >= planning ? ["plan", planning] : t.start >= loaded ? ["draw", loaded] : ["load", since]);
   const where = tasks.map((t) => `${phase(t)[0]}+${Math.round(t.start - phase(t)[1])}: ${Math.round(t.duration)} ms`);
-  const report = { triangles: 2 * N * N, loadSeconds, planSeconds, longTasks: tasks.length, longestMs: longest, tasks: where, orbit };
+  const report = { triangles: 2 * N * N, loadSeconds, drawSeconds, planSeconds, longTasks: tasks.length, longestMs: longest, tasks: where, orbit };
   // The view's renderer and thread, from the view itself (render worker or page).
   const info = await page.evaluate(() => {
     const v = document.querySelector("mft-planner").viewer;

@@ -48,7 +48,7 @@ function fmt(v: number, digits = 1): string {
 }
 
 export class MftPlanner extends HTMLElement {
-  static observedAttributes = ["sample", "persist", "display-triangles", "bridge", "render"];
+  static observedAttributes = ["sample", "persist", "display-triangles", "bridge"];
 
   private root: ShadowRoot;
   private client: KernelClient | null = null;

@@ -464,9 +464,9 @@ export class ViewServer {
       .catch((e: unknown) => this.post({ type: "error", id, message: `view: ${e instanceof Error ? e.message : String(e)}` }));
   }
 
-  /** The planning worker's port (a fresh one after each cancel). */
+  /** The planning worker's port (a fresh one after each cancel). An older
+   *  port is not closed: a part it sent may still be on its way. */
   private attach(port: MessagePort): void {
-    this.port?.close();
     this.port = port;
     port.onmessage = (ev: MessageEvent<DisplayMessage>) => {
       const { key, mesh } = ev.data;

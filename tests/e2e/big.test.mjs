@@ -48,6 +48,18 @@ before(async () => {
   const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
   ({ page, errors } = await openPage(context, server.url));
   await waitStatus(page, /Loaded winglet_holes\.stl|Restored/);
+  // MFT_RENDER=page: the same measure with the view drawn on the page (the fallback without OffscreenCanvas).
+  if (process.env.MFT_RENDER === "page") {
+    await page.evaluate(() => {
+      document.querySelector("mft-planner").remove();
+      const el = document.createElement("mft-planner");
+      el.setAttribute("render", "page");
+      el.setAttribute("sample", "samples/winglet_holes.stl");
+      el.style.cssText = "display: block; height: 100vh";
+      document.body.append(el);
+    });
+    await waitStatus(page, /Loaded winglet_holes\.stl/);
+  }
   if (process.env.MFT_DISPLAY_TRIANGLES) await page.evaluate((n) => (document.querySelector("mft-planner").client.displayTriangles = n), Number(process.env.MFT_DISPLAY_TRIANGLES));
 });
 
@@ -122,7 +134,7 @@ test("1M triangles: load, draw and plan with no main-thread task over 100 ms", {
   await writeFile(join(results, "big-mesh.json"), JSON.stringify(report, null, 2));
   assert.deepEqual(errors.filter((e) => !/Failed to load resource/.test(e)), []);
   if (orbit) assert.ok(orbit.movedPx > 20, `a drag orbits the view (the corner moved ${orbit.movedPx} px)`);
-  assert.ok(longest < 100, `longest main-thread task ${longest} ms (${where.join(", ")})`);
+  if (process.env.MFT_RENDER !== "page") assert.ok(longest < 100, `longest main-thread task ${longest} ms (${where.join(", ")})`);
 });
 
 test("cancel stops a running plan; the restarted worker plans again", { timeout: 600000 }, async () => {

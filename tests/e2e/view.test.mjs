@@ -101,3 +101,32 @@ test("without a render worker the same view draws on the page: pick, plan, pixel
   assert.equal(await page.evaluate(() => "__THREE__" in window), false, "three.js leaves no global on the page");
   assert.deepEqual(errors.filter((e) => !/Failed to load resource/.test(e)), []);
 });
+
+/** A fresh page in its own context, `setup(context)` first; resolves once the sample is in. */
+async function freshPage(setup) {
+  const context = await browser.newContext({ viewport: { width: 1000, height: 700 } });
+  await setup(context);
+  const opened = await openPage(context, server.url);
+  await waitStatus(opened.page, /Loaded winglet_holes\.stl/);
+  return { context, ...opened };
+}
+
+/** Where the view draws, and whether the part is drawn at its centre (pixels unlike the background). */
+async function drawnOnPage(p) {
+  const info = await p.evaluate(() => document.querySelector("mft-planner").viewer.info());
+  const [lo, hi] = await p.evaluate(() => document.querySelector("mft-planner").mesh.bbox);
+  const mid = await p.evaluate(async (m) => document.querySelector("mft-planner").viewer.screenOf(m), [0, 1, 2].map((k) => (lo[k] + hi[k]) / 2));
+  const [px] = await p.evaluate((pt) => document.querySelector("mft-planner").viewer.pixels([pt]), mid);
+  return { thread: info.thread, part: px.slice(0, 3).some((v, k) => Math.abs(v - [0xf4, 0xf6, 0xf8][k]) > 20) };
+}
+
+test("with no OffscreenCanvas, or a render worker that cannot start, the view draws on the page", async () => {
+  const noOffscreen = await freshPage((c) => c.addInitScript(() => delete HTMLCanvasElement.prototype.transferControlToOffscreen));
+  assert.deepEqual(await drawnOnPage(noOffscreen.page), { thread: "page", part: true });
+  assert.deepEqual(noOffscreen.errors.filter((e) => !/Failed to load resource/.test(e)), []);
+  await noOffscreen.context.close();
+  const blocked = await freshPage((c) => c.route(/render-worker[^/]*\.js/, (r) => r.fulfill({ status: 404, body: "" })));
+  assert.deepEqual(await drawnOnPage(blocked.page), { thread: "page", part: true });
+  assert.deepEqual(blocked.errors.filter((e) => !/Failed to load resource/.test(e)), []);
+  await blocked.context.close();
+});

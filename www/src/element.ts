@@ -84,9 +84,10 @@ export class MftPlanner extends HTMLElement {
     // The view draws in its own worker unless it cannot (or `render="page"`).
     const view = new View(this.$(".view"), this.$(".labels"), (h) => void this.onHit(h), this.getAttribute("render") === "page" ? "page" : undefined);
     this.viewer = view;
+    // Display buffers go from the planning worker straight to the view.
     this.client = new KernelClient(
       () => new Worker(new URL("./worker.ts", import.meta.url), { type: "module" }),
-      view.thread === "worker" ? (port) => view.attachPort(port) : null,
+      (port) => view.attachPort(port),
     );
     const cap = Number(this.getAttribute("display-triangles"));
     if (cap > 0) this.client.displayTriangles = cap;

@@ -169,6 +169,8 @@ export interface ViewSize {
 }
 
 export type ViewRequest =
+  /** Can this worker draw? (answered by a `probe` reply) */
+  | { op: "probe" }
   /** An HTMLCanvasElement (main-thread view) is listened to directly; an
    *  OffscreenCanvas gets its events as `event` messages. */
   | ({ op: "init"; canvas: OffscreenCanvas | HTMLCanvasElement } & ViewSize)
@@ -193,4 +195,5 @@ export type ViewReply =
   /** Label positions, x and y per label in CSS px, after each frame. */
   | { type: "placed"; xy: number[] }
   | { type: "answer"; id: number; value: unknown }
+  | { type: "probe"; ok: boolean; message?: string }
   | { type: "error"; id?: number; message: string };

@@ -1,8 +1,9 @@
 // The page's side of the 3D view: the canvas, its edge labels and what the
 // element asks of the view. The viewer (viewer.ts) draws in the render
 // worker on an OffscreenCanvas, so the page neither holds the part's big
-// buffers nor runs GL; where a worker cannot draw WebGL the same viewer
-// runs on the page, loaded on demand.
+// buffers nor runs GL; where a worker cannot draw WebGL (no OffscreenCanvas,
+// no WebGL2 in workers, or the worker does not start) the same viewer runs
+// on the page, loaded on demand. Requests wait until that is decided.
 import { dropThreeGlobal } from "./guard";
 import { EDGE_COLOURS } from "./protocol";
 import type { Hit, MeshBuffers, MeshSummary, PathInfo, PathJson, ShowFlags, Vec3, ViewReply, ViewRequest, ViewSize } from "./protocol";
@@ -10,25 +11,21 @@ import type { ViewServer } from "./viewer";
 
 export type Thread = "worker" | "page";
 
-/** Whether the render worker can draw: OffscreenCanvas with WebGL2 (three.js needs WebGL2). */
-export function workerCanDraw(): boolean {
-  if (typeof OffscreenCanvas === "undefined" || !("transferControlToOffscreen" in HTMLCanvasElement.prototype)) return false;
-  try {
-    const gl = new OffscreenCanvas(1, 1).getContext("webgl2");
-    if (!gl) return false;
-    gl.getExtension("WEBGL_lose_context")?.loseContext();
-    return true;
-  } catch {
-    return false;
-  }
+/** Whether the page can hand its canvas to a worker (the worker then says whether it has WebGL2). */
+function canTransfer(): boolean {
+  return typeof OffscreenCanvas !== "undefined" && "transferControlToOffscreen" in HTMLCanvasElement.prototype;
 }
 
 export class View {
   readonly canvas: HTMLCanvasElement;
-  /** Where the viewer draws. */
-  readonly thread: Thread;
+  /** Where the viewer draws (null until the render worker has said whether it can). */
+  thread: Thread | null = null;
+  /** Resolves to where the viewer draws. */
+  readonly ready: Promise<Thread>;
+  private decided!: (t: Thread) => void;
   private worker: Worker | null = null;
   private local: Promise<ViewServer> | null = null;
+  private waiting: { req: ViewRequest; transfer: Transferable[] }[] = [];
   private labels: { id: number; el: HTMLElement }[] = [];
   private asks = new Map<number, { resolve: (v: unknown) => void; reject: (e: Error) => void }>();
   private nextAsk = 1;
@@ -43,31 +40,62 @@ export class View {
     private readonly host: HTMLElement,
     private readonly labelLayer: HTMLElement,
     private readonly onHit: (h: Hit) => void,
-    thread: Thread = workerCanDraw() ? "worker" : "page",
+    prefer: Thread = "worker",
   ) {
-    this.thread = thread;
+    this.ready = new Promise((resolve) => (this.decided = resolve));
     this.canvas = document.createElement("canvas");
     host.prepend(this.canvas);
-    const size = this.size();
-    if (thread === "worker") {
-      const offscreen = this.canvas.transferControlToOffscreen();
-      this.worker = new Worker(new URL("./render-worker.ts", import.meta.url), { type: "module" });
-      this.worker.onmessage = (ev: MessageEvent<ViewReply>) => this.reply(ev.data);
-      this.worker.onerror = (ev: ErrorEvent) => {
-        ev.preventDefault();
-        console.error(`render worker failed: ${ev.message || "could not start"}`);
-      };
-      this.send({ op: "init", canvas: offscreen, ...size }, [offscreen]);
-      this.forwardEvents();
-    } else {
-      this.local = import("./viewer").then(({ ViewServer }) => {
-        dropThreeGlobal();
-        return new ViewServer((r) => this.reply(r));
-      });
-      this.send({ op: "init", canvas: this.canvas, ...size });
-    }
+    this.size();
+    if (prefer === "worker" && canTransfer()) this.tryWorker();
+    else this.onPage();
     this.resizeObserver = new ResizeObserver(() => this.send({ op: "resize", ...this.size() }));
     this.resizeObserver.observe(host);
+  }
+
+  /** Starts the render worker and asks it whether it can draw before handing it the canvas. */
+  private tryWorker(): void {
+    const w = new Worker(new URL("./render-worker.ts", import.meta.url), { type: "module" });
+    w.onmessage = (ev: MessageEvent<ViewReply>) => {
+      const r = ev.data;
+      if (r.type !== "probe") return this.reply(r);
+      if (r.ok) this.inWorker(w);
+      else {
+        console.warn(`the view draws on the page: ${r.message}`);
+        w.terminate();
+        this.onPage();
+      }
+    };
+    w.onerror = (ev: ErrorEvent) => {
+      ev.preventDefault();
+      if (this.thread !== null) return console.error(`render worker failed: ${ev.message || "unknown error"}`);
+      console.warn(`the view draws on the page: the render worker did not start (${ev.message || "blocked?"})`);
+      w.terminate();
+      this.onPage();
+    };
+    w.postMessage({ op: "probe" } satisfies ViewRequest);
+  }
+
+  private inWorker(w: Worker): void {
+    const offscreen = this.canvas.transferControlToOffscreen();
+    this.worker = w;
+    w.postMessage({ op: "init", canvas: offscreen, ...this.size() } satisfies ViewRequest, [offscreen]);
+    this.forwardEvents();
+    this.decide("worker");
+  }
+
+  private onPage(): void {
+    this.local = import("./viewer").then(({ ViewServer }) => {
+      dropThreeGlobal();
+      return new ViewServer((r) => this.reply(r));
+    });
+    void this.local.then((s) => s.receive({ op: "init", canvas: this.canvas, ...this.size() }));
+    this.decide("page");
+  }
+
+  private decide(t: Thread): void {
+    this.thread = t;
+    for (const { req, transfer } of this.waiting.splice(0)) this.send(req, transfer);
+    this.decided(t);
   }
 
   private size(): ViewSize {
@@ -80,7 +108,8 @@ export class View {
 
   private send(req: ViewRequest, transfer: Transferable[] = []): void {
     if (this.worker) this.worker.postMessage(req, transfer);
-    else void this.local!.then((s) => s.receive(req));
+    else if (this.local) void this.local.then((s) => s.receive(req));
+    else this.waiting.push({ req, transfer });
   }
 
   private reply(r: ViewReply): void {
@@ -94,6 +123,8 @@ export class View {
         this.asks.delete(r.id);
         return f?.resolve(r.value);
       }
+      case "probe":
+        return;
       case "error":
         // A request that failed fails its caller; others are reported.
         if (r.id !== undefined && this.asks.has(r.id)) {
@@ -182,18 +213,18 @@ export class View {
     }
   }
 
-  /** Shows a part. Its display buffers either came with it (page view) or
-   *  went from the planning worker to the render worker under `key`. */
+  /** Shows a part. Its display buffers either came with it or went from
+   *  the planning worker to the view (render worker or page) under `key`. */
   setMesh(m: MeshSummary & Partial<MeshBuffers>, key: number | null): void {
     this.makeLabels(m);
-    if (key !== null && this.worker) this.send({ op: "setMesh", key });
+    if (key !== null) this.send({ op: "setMesh", key });
     else if (m.positions && m.normals && m.indices) {
       const mesh = { positions: m.positions, normals: m.normals, indices: m.indices, bbox: m.bbox, loops: m.loops, edges: m.edges };
       this.send({ op: "setMesh", mesh }, [m.positions.buffer, m.normals.buffer, m.indices.buffer] as ArrayBuffer[]);
     } else throw new Error(`${m.name}: no display buffers for the view`);
   }
 
-  /** The planning worker's end of the display channel goes to the render worker. */
+  /** The planning worker's end of the display channel goes to the viewer. */
   attachPort(port: MessagePort): void {
     this.send({ op: "port", port }, [port]);
   }
@@ -280,7 +311,7 @@ export class View {
     this.resizeObserver.disconnect();
     for (const f of this.undo) f();
     if (this.worker) this.worker.terminate();
-    else this.send({ op: "destroy" });
+    else if (this.local) this.send({ op: "destroy" });
     this.asks.clear();
     this.canvas.remove();
     this.labelLayer.replaceChildren();

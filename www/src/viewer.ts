@@ -383,6 +383,19 @@ export class Viewer {
   }
 }
 
+/** Whether WebGL2 (which three.js needs) works here on an OffscreenCanvas. */
+function probe(): ViewReply {
+  try {
+    if (typeof OffscreenCanvas === "undefined") return { type: "probe", ok: false, message: "no OffscreenCanvas in workers" };
+    const gl = new OffscreenCanvas(1, 1).getContext("webgl2");
+    if (!gl) return { type: "probe", ok: false, message: "no WebGL2 in workers" };
+    gl.getExtension("WEBGL_lose_context")?.loseContext();
+    return { type: "probe", ok: true };
+  } catch (e) {
+    return { type: "probe", ok: false, message: e instanceof Error ? e.message : String(e) };
+  }
+}
+
 function segmentDistance(px: number, py: number, ax: number, ay: number, bx: number, by: number): number {
   const dx = bx - ax;
   const dy = by - ay;
@@ -457,6 +470,7 @@ export class ViewServer {
 
   receive(req: ViewRequest): void {
     if (req.op === "port") return this.attach(req.port);
+    if (req.op === "probe") return this.post(probe());
     // The caller waiting on an answer (if any) gets the error.
     const id = req.op === "setPath" ? req.ask : req.op === "screenOf" || req.op === "pixels" || req.op === "info" ? req.id : undefined;
     this.queue = this.queue

@@ -20,9 +20,8 @@ export class View {
   readonly canvas: HTMLCanvasElement;
   /** Where the viewer draws (null until the render worker has said whether it can). */
   thread: Thread | null = null;
-  /** Resolves to where the viewer draws. */
-  readonly ready: Promise<Thread>;
-  private decided!: (t: Thread) => void;
+  /** The render worker while it answers whether it can draw. */
+  private starting: Worker | null = null;
   private worker: Worker | null = null;
   private local: Promise<ViewServer> | null = null;
   private waiting: { req: ViewRequest; transfer: Transferable[] }[] = [];
@@ -42,7 +41,6 @@ export class View {
     private readonly onHit: (h: Hit) => void,
     prefer: Thread = "worker",
   ) {
-    this.ready = new Promise((resolve) => (this.decided = resolve));
     this.canvas = document.createElement("canvas");
     host.prepend(this.canvas);
     this.size();
@@ -55,6 +53,7 @@ export class View {
   /** Starts the render worker and asks it whether it can draw before handing it the canvas. */
   private tryWorker(): void {
     const w = new Worker(new URL("./render-worker.ts", import.meta.url), { type: "module" });
+    this.starting = w;
     w.onmessage = (ev: MessageEvent<ViewReply>) => {
       const r = ev.data;
       if (r.type !== "probe") return this.reply(r);
@@ -94,8 +93,8 @@ export class View {
 
   private decide(t: Thread): void {
     this.thread = t;
+    this.starting = null;
     for (const { req, transfer } of this.waiting.splice(0)) this.send(req, transfer);
-    this.decided(t);
   }
 
   private size(): ViewSize {
@@ -310,6 +309,7 @@ export class View {
   destroy(): void {
     this.resizeObserver.disconnect();
     for (const f of this.undo) f();
+    this.starting?.terminate();
     if (this.worker) this.worker.terminate();
     else if (this.local) this.send({ op: "destroy" });
     this.asks.clear();

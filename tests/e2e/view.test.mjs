@@ -41,6 +41,32 @@ test("the view draws in a render worker; the page holds no display buffers", asy
   assert.equal(state.three, false, "three.js is not loaded on the page");
 });
 
+/** RGBA at CSS points of a PNG screenshot, decoded by the browser. */
+function screenshotPixels(png, points) {
+  return page.evaluate(
+    async ([b64, pts]) => {
+      const img = await createImageBitmap(await (await fetch(`data:image/png;base64,${b64}`)).blob());
+      const g = new OffscreenCanvas(img.width, img.height).getContext("2d");
+      g.drawImage(img, 0, 0);
+      return pts.map(({ x, y }) => Array.from(g.getImageData(Math.round(x), Math.round(y), 1, 1).data));
+    },
+    [png.toString("base64"), points],
+  );
+}
+
+test("the frames the render worker draws reach the screen", async () => {
+  const [lo, hi] = await bbox();
+  const mid = await pageXY(page, [0, 1, 2].map((k) => (lo[k] + hi[k]) / 2));
+  const box = await page.locator("mft-planner").locator("canvas").boundingBox();
+  const spots = [{ x: mid.cx, y: mid.cy }, { x: 3, y: 3 }];
+  const gl = (await canvasPixels(page, spots)).map((w) => w.slice(16, 20)); // the middle of each 3 x 3 window
+  const shot = await page.screenshot({ clip: box });
+  const screen = await screenshotPixels(shot, spots);
+  assert.deepEqual(gl[1].slice(0, 3), [0xf4, 0xf6, 0xf8], "background in the corner");
+  assert.ok(gl[0].slice(0, 3).some((v, k) => Math.abs(v - gl[1][k]) > 20), `the part at the centre: ${gl[0]}`);
+  for (const i of [0, 1]) assert.ok(gl[i].slice(0, 3).every((v, k) => Math.abs(v - screen[i][k]) <= 3), `screen ${screen[i]} = drawn ${gl[i]}`);
+});
+
 test("wheel zooms and a right-drag pans the view through the worker", async () => {
   const [lo, hi] = await bbox();
   const box = await page.locator("mft-planner").locator("canvas").boundingBox();

@@ -216,11 +216,11 @@ export class View {
    *  the planning worker to the view (render worker or page) under `key`. */
   setMesh(m: MeshSummary & Partial<MeshBuffers>, key: number | null): void {
     this.makeLabels(m);
-    if (key !== null) this.send({ op: "setMesh", key });
-    else if (m.positions && m.normals && m.indices) {
+    if (m.positions && m.normals && m.indices) {
       const mesh = { positions: m.positions, normals: m.normals, indices: m.indices, bbox: m.bbox, loops: m.loops, edges: m.edges };
       this.send({ op: "setMesh", mesh }, [m.positions.buffer, m.normals.buffer, m.indices.buffer] as ArrayBuffer[]);
-    } else throw new Error(`${m.name}: no display buffers for the view`);
+    } else if (key !== null) this.send({ op: "setMesh", key });
+    else throw new Error(`${m.name}: no display buffers for the view`);
   }
 
   /** The planning worker's end of the display channel goes to the viewer. */

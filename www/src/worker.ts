@@ -8,7 +8,7 @@ import type { Display, DisplayMessage, MeshView, Reply, Request } from "./protoc
 declare const self: DedicatedWorkerGlobalScope;
 
 let ready: Promise<Planner> | null = null;
-/** The render worker's port, when the view draws there. */
+/** The view's port (the render worker, or the page when the view draws there). */
 let displayPort: MessagePort | null = null;
 
 function planner(): Promise<Planner> {

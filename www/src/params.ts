@@ -39,6 +39,7 @@ export const FIELDS: Field[] = [
   { key: "standoff", wire: "standoff", group: "motion", label: "Standoff", unit: "mm", min: 0, max: 1e4, minInclusive: true, value: 35, kinds: ALL, help: "Tool centre point distance from the surface along the normal." },
   { key: "speed", wire: "speed", group: "motion", label: "Speed", unit: "mm/s", min: 0, max: 2000, minInclusive: false, value: 100, kinds: ALL, help: "Scan speed along the passes (KUKA $VEL.CP ≤ 2 m/s)." },
   { key: "acceleration", wire: "accel", group: "motion", label: "Acceleration", unit: "mm/s²", min: 0, max: 1e5, minInclusive: false, value: 500, kinds: ALL, help: "Path acceleration limit for the ramps ($ACC.CP)." },
+  { key: "smooth_normals", wire: "smooth_normals", group: "motion", label: "Smooth tool axis over", unit: "mm", min: 0, max: 1e4, minInclusive: true, value: 0, kinds: ALL, help: "Average the tool axis along each scan over this length (0: each point's facet normal). Fewer zig-zags at the standoff, a shorter cycle." },
 ];
 
 export interface UiParams {

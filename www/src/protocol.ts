@@ -110,7 +110,7 @@ export interface PathJson {
   kind: PathKind;
   mesh: { name: string; triangles: number };
   params: Record<string, unknown>;
-  passes: { index: number; segments: { points: number[][]; normals: number[][]; faces: number[] }[] }[];
+  passes: { index: number; kind?: "regular" | "fill" | "closing"; segments: { points: number[][]; normals: number[][]; faces: number[] }[] }[];
   toolpath?: { poses: { p: number[]; abc: number[]; t: number; v: number; kind: "scan" | "link" }[] };
   warnings?: unknown[];
 }

@@ -9,6 +9,7 @@ use super::resample::{default_max_gap, default_tolerance};
 use super::{PlanError, Surface};
 use crate::mesh::Part;
 use crate::path::{MeshRef, Pass, Path, PathKind, Segment};
+use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 /// Request for a raster.
@@ -221,6 +222,12 @@ fn estimated_depth(s: Surface, edge: &[u32]) -> f64 {
 /// one, taken out: as consecutive points are at most twice `own_gap` apart,
 /// no closing segment then crosses a pass.
 fn clear_of_passes(out: &Raster, closing: Vec<(u32, Segment)>, gap: f64, own_gap: f64) -> Vec<Segment> {
+    // Only the stretches of the passes near the closing segments matter: a
+    // chord (at most 2 own_gap long) with an end beyond `reach` of them stays
+    // farther than `gap` and `own_gap` from every closing point.
+    let reach = DVec3::splat(gap.max(own_gap) + 2.0 * own_gap);
+    let (lo, hi) = crate::mesh::bounding_box(closing.iter().flat_map(|(_, g)| g.points.iter().map(|q| q.p)));
+    let near_box = |p: DVec3| p.cmpge(lo - reach).all() && p.cmple(hi + reach).all();
     let mut lines = Vec::new();
     let mut tags = Vec::new();
     for (i, (pass, kind)) in out.passes.iter().zip(&out.kinds).enumerate() {
@@ -229,8 +236,11 @@ fn clear_of_passes(out: &Raster, closing: Vec<(u32, Segment)>, gap: f64, own_gap
         }
         let tag = out.kinds[..i].iter().filter(|k| **k == PassKind::Regular).count() as u32;
         for g in &pass.segments {
-            lines.push(g.points.iter().map(|q| q.p).collect::<Vec<_>>());
-            tags.push(tag);
+            let points: Vec<DVec3> = g.points.iter().map(|q| q.p).collect();
+            for run in points.split(|&p| !near_box(p)).filter(|r| !r.is_empty()) {
+                lines.push(run.to_vec());
+                tags.push(tag);
+            }
         }
     }
     let grid = SegmentGrid::tagged(&lines, &tags, 2.5 * gap.max(own_gap));

@@ -222,7 +222,9 @@ pub fn slide_to_distance(s: Surface, h: usize, x: DVec3, grid: &SegmentGrid, d: 
     let lp = b.loops.get(*b.loop_of_half_edge.get(h)? as usize)?;
     let i = lp.half_edges.iter().position(|&e| e as usize == h)?;
     let m = lp.half_edges.len();
-    let f = |p: DVec3| grid.distance_within(p, d) - d;
+    // Exact up to 1.15 d (the grid's cells are 2.3 d): a continuous f near
+    // its zero, so regula falsi converges in a few steps.
+    let f = |p: DVec3| grid.distance_within(p, 1.15 * d) - d;
     let fx = f(x);
     if fx.abs() < 1e-9 {
         return None;

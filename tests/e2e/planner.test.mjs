@@ -104,6 +104,14 @@ test("planning draws the passes and the KRL downloads", async (t) => {
   // The motion lines are in the program or its modules.
   const all = await Promise.all(downloads.filter((d) => d.suggestedFilename().endsWith(".src")).map(async (d) => readFile(await d.path(), "utf8")));
   assert.ok(all.some((t) => /\r\nLIN \{X [-0-9.]+,Y [-0-9.]+,Z [-0-9.]+,A [-0-9.]+,B [-0-9.]+,C [-0-9.]+\} C_DIS\r\n/.test(t)), "LIN ... C_DIS lines");
+  // The CSV of the timed robot poses (fetched from the worker on click).
+  const shown = downloads.length;
+  await root.locator("button.export-csv").click();
+  for (let i = 0; i < 50 && downloads.length === shown; i++) await page.waitForTimeout(100);
+  const csv = downloads.slice(shown).find((d) => d.suggestedFilename() === "plate_holes.csv");
+  assert.ok(csv, `plate_holes.csv among ${downloads.slice(shown).map((d) => d.suggestedFilename())}`);
+  const rows = (await readFile(await csv.path(), "utf8")).trim().split(/\r?\n/);
+  assert.ok(rows.length > 10 && rows.slice(1).every((r) => r.split(",").length === 8), `CSV rows: ${rows.slice(0, 3).join(" | ")}`);
 });
 
 test("a reload restores the last session", async () => {

@@ -1,6 +1,6 @@
 // The page's side of the worker: promise calls, progress, and cancel
 // (terminate the worker, start a fresh one, reload the mesh into it).
-import type { Capabilities, Krl, LoadOptions, MeshBuffers, MeshSummary, PathKind, Pick, Reply, Request } from "./protocol";
+import type { Capabilities, Krl, KrlSummary, LoadOptions, MeshBuffers, MeshSummary, PathKind, Pick, Reply, Request } from "./protocol";
 
 type Pending = {
   resolve: (v: { value: unknown; ms: number }) => void;
@@ -104,6 +104,11 @@ export class KernelClient {
 
   async krl(json: string, params: Record<string, unknown>): Promise<Krl> {
     return (await this.call({ op: "krl", json, params })).value as Krl;
+  }
+
+  /** As `krl`, but only what the page shows (cycle time, poses, status, warnings). */
+  async krlSummary(json: string, params: Record<string, unknown>): Promise<KrlSummary> {
+    return (await this.call({ op: "krl", json, params, summary: true })).value as KrlSummary;
   }
 
   async pick(origin: [number, number, number], direction: [number, number, number]): Promise<Pick | null> {

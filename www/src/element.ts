@@ -4,7 +4,7 @@
 import { KernelClient, Cancelled } from "./client";
 import { CSS } from "./styles";
 import { FIELDS, checkField, checkRequest, defaults, kernelParams, krlRequest, type UiParams } from "./params";
-import type { Capabilities, Hit, Krl, LoadOptions, MeshSummary, PathInfo, PathJson, PathKind } from "./protocol";
+import type { Capabilities, Hit, Krl, KrlSummary, LoadOptions, MeshSummary, PathInfo, PathJson, PathKind } from "./protocol";
 import { SessionStore } from "./session";
 import { baseName, download, toCsv } from "./exports";
 import { View } from "./view";
@@ -41,6 +41,12 @@ const html = (s: TemplateStringsArray, ...v: unknown[]) => s.reduce((a, b, i) =>
 
 function esc(s: string): string {
   return s.replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" })[c] ?? c);
+}
+
+/** Resolves in a task of its own: big steps after a plan (the session's
+ *  copy, the robot program's request) then never add up to a long task. */
+function nextTask(): Promise<void> {
+  return new Promise((resolve) => setTimeout(resolve, 0));
 }
 
 function fmt(v: number, digits = 1): string {
@@ -282,7 +288,9 @@ export class MftPlanner extends HTMLElement {
         this.$(".stage").textContent = stage;
       });
       await this.showPath(json, `${fmt(ms / 1000, 2)} s`);
+      await nextTask();
       void this.store?.saveState({ params: this.params, pathJson: json });
+      await nextTask();
       await this.updateRobot();
       this.emit("mft-plan-done", { json, stats: this.pathInfo?.stats ?? null, ms });
       return json;
@@ -358,7 +366,7 @@ export class MftPlanner extends HTMLElement {
     return krlRequest(this.params, baseName(this.name));
   }
 
-  private robot: Krl | null = null;
+  private robot: KrlSummary | null = null;
   private robotError: string | null = null;
   private robotTimer = 0;
 
@@ -369,7 +377,7 @@ export class MftPlanner extends HTMLElement {
     this.robotError = null;
     if (!json) return;
     try {
-      const k = await this.client!.krl(json, this.krlParams());
+      const k = await this.client!.krlSummary(json, this.krlParams());
       if (this.pathJson === json) this.robot = k;
     } catch (e) {
       if (this.pathJson === json) this.robotError = e instanceof Error ? e.message : String(e);
@@ -562,9 +570,15 @@ export class MftPlanner extends HTMLElement {
     this.$(".export-json").addEventListener("click", () => {
       if (this.pathJson) download(this.root, `${baseName(this.name)}.path.json`, this.pathJson, "application/json");
     });
-    this.$(".export-csv").addEventListener("click", () => {
-      if (this.robot) download(this.root, `${this.robot.name}.csv`, this.robot.csv, "text/csv");
-      else if (this.path) download(this.root, `${baseName(this.name)}.points.csv`, toCsv(this.path), "text/csv");
+    this.$(".export-csv").addEventListener("click", async () => {
+      try {
+        if (this.robot) {
+          const k = await this.exportKrl();
+          download(this.root, `${k.name}.csv`, k.csv, "text/csv");
+        } else if (this.path) download(this.root, `${baseName(this.name)}.points.csv`, toCsv(this.path), "text/csv");
+      } catch (e) {
+        this.fail("export", e);
+      }
     });
     this.$(".export-krl").addEventListener("click", async () => {
       try {

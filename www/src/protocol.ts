@@ -74,6 +74,15 @@ export interface Krl {
   warnings: string[];
 }
 
+/** What the page shows of a robot program (the worker keeps the big texts to itself). */
+export interface KrlSummary {
+  name: string;
+  cycleTime: number;
+  status: number;
+  poses: number;
+  warnings: string[];
+}
+
 /** `mft::mesh::LoadOptions` (missing fields take the library defaults). */
 export interface LoadOptions {
   units?: "mm" | "m" | "in";
@@ -88,7 +97,7 @@ export type Request =
   | { id: number; op: "display"; port: MessagePort }
   | { id: number; op: "load"; blob: Blob; name: string; options: LoadOptions; displayTriangles?: number; display?: Display }
   | { id: number; op: "plan"; kind: PathKind; params: Record<string, unknown> }
-  | { id: number; op: "krl"; json: string; params: Record<string, unknown> }
+  | { id: number; op: "krl"; json: string; params: Record<string, unknown>; summary?: boolean }
   | { id: number; op: "pick"; origin: [number, number, number]; direction: [number, number, number] };
 
 export type Reply =

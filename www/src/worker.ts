@@ -3,7 +3,7 @@
 /// <reference lib="webworker" />
 import init, { Planner, capabilities } from "../pkg/mft.js";
 import wasmUrl from "../pkg/mft_bg.wasm?url";
-import type { Display, DisplayMessage, MeshView, Reply, Request } from "./protocol";
+import type { Display, DisplayMessage, Krl, KrlSummary, MeshView, Reply, Request } from "./protocol";
 
 declare const self: DedicatedWorkerGlobalScope;
 
@@ -70,6 +70,11 @@ self.onmessage = async (ev: MessageEvent<Request>) => {
         break;
       case "krl":
         value = p.exportKrl(req.json, req.params);
+        if (req.summary) {
+          // Megabytes of program text would be copied onto the page's thread.
+          const { name, cycleTime, status, poses, warnings } = value as Krl;
+          value = { name, cycleTime, status, poses, warnings } satisfies KrlSummary;
+        }
         break;
       case "pick":
         value = p.pick(...req.origin, ...req.direction);

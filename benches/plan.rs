@@ -32,6 +32,10 @@ fn main() {
         report(&format!("raster winglet edge #{edge}, step 29.4 mm"), runs, t);
         println!("{:<48} min    {:>10.3} ms", "", min_seconds(runs, || raster(&part, &p).unwrap()) * 1e3);
     }
+    // What the page's worker times: the raster and its path JSON (with frames).
+    let p = RasterParams::new(1, 29.4);
+    let t = median_seconds(runs, || raster(&part, &p).unwrap().to_json());
+    report("raster winglet edge #1 + path JSON (the page's plan)", runs, t);
     let p = PointParams { edge_a: 3, d1: 800.0, edge_b: 4, d2: 200.0 };
     let t = median_seconds(runs, || point(&part, &p).unwrap());
     report("point winglet 800 mm from #3, 200 mm from #4", runs, t);

@@ -1,6 +1,7 @@
 // Benchmark (not a test): the winglet raster (edge #1, step 29.4 mm) timed
-// in the page's worker, median of several plans, beside the native median
-// from `cargo bench --bench plan`; written to test-results/web-timing.json.
+// in the page's worker (raster and path JSON), median of several plans,
+// beside the native median of the same work from `cargo bench --bench plan`;
+// written to test-results/web-timing.json.
 // Run: npm run build && npm run bench:web
 import { test, before, after } from "node:test";
 import { execFileSync } from "node:child_process";
@@ -8,12 +9,16 @@ import { writeFile } from "node:fs/promises";
 import { join } from "node:path";
 import { launch, serve, openPage, waitStatus, results, repo } from "../../tests/e2e/harness.mjs";
 
-/** The native raster median (ms) from the planner benchmark. */
-function nativeRasterMs() {
+/** The native medians (ms) from the planner benchmark: the raster alone,
+ *  and the raster with its path JSON (what the worker's plan does, and `mft raster`). */
+function nativeMs() {
   const out = execFileSync("cargo", ["bench", "--bench", "plan"], { cwd: repo, encoding: "utf8" });
-  const line = out.split("\n").find((l) => /^raster winglet edge #1,/.test(l));
-  const m = line && line.match(/median\s+([0-9.]+)/);
-  return m ? Number(m[1]) : null;
+  const median = (re) => {
+    const line = out.split("\n").find((l) => re.test(l));
+    const m = line && line.match(/median\s+([0-9.]+)/);
+    return m ? Number(m[1]) : null;
+  };
+  return { raster: median(/^raster winglet edge #1,/), withJson: median(/^raster winglet edge #1 \+ path JSON/) };
 }
 
 let browser, server, page;
@@ -41,8 +46,16 @@ test("winglet raster in Chromium against the native time", { timeout: 300000 }, 
   }, runs);
   ms.sort((a, b) => a - b);
   const median = ms[Math.floor(ms.length / 2)];
-  const native = nativeRasterMs();
-  const report = { what: "raster winglet edge #1, step 29.4 mm", runs, medianMs: median, allMs: ms, nativeMs: native, ratio: native ? median / native : null };
+  const native = nativeMs();
+  const report = {
+    what: "raster winglet edge #1, step 29.4 mm, with its path JSON",
+    runs,
+    medianMs: median,
+    allMs: ms,
+    nativeMs: native.withJson,
+    nativeRasterOnlyMs: native.raster,
+    ratio: native.withJson ? median / native.withJson : null,
+  };
   await writeFile(join(results, "web-timing.json"), JSON.stringify(report, null, 2));
   console.log("winglet raster in Chromium:", JSON.stringify(report));
 });

@@ -98,14 +98,14 @@ fn shared_winglet_every_edge() {
     check_every_edge("winglet_holes.stl", 0.005 * S, 1.0);
 }
 
-/// Near the tips (|x| > 970) skinny facets sag by different amounts and
-/// the section zigzags: the polyline there is up to 27% longer than the
-/// surface. The walk's panel measure (plan::measure) takes that out to about
-/// 1%, but not all of it: at the very tips a few points per edge (0.3%)
-/// are up to 2.6% short of the step.
+/// Near the tips (|x| > 920) skinny facets sag by up to 1.5 mm and the
+/// section zigzags: the polyline there is up to 27% longer than the
+/// surface. The walk's panel measure (plan::measure) takes most of that
+/// out, but a panel's one middle point still carries the sag: a few points
+/// per edge (0.15%) are up to 1.7% short of the step (notes/plan-decisions.md).
 #[test]
 fn shared_quarter_ellipsoid_every_edge() {
-    check_every_edge("quarter_ellipsoid.stl", 0.04 * S, 0.99);
+    check_every_edge("quarter_ellipsoid.stl", 0.02 * S, 0.995);
 }
 
 #[test]

@@ -21,6 +21,12 @@ use glam::DVec3;
 /// once its chord spans half a panel so that facet zigzag does not count.
 const COS_MAX_HALF_TURN: f64 = 0.965_925_826_289_068_3;
 
+/// A panel ends where the section comes back toward its start only once
+/// its widest chord is this share of a panel: below that a chord shrinks at
+/// a facet kink (skinny facets sagging by different amounts), not a turn.
+/// A tube the walk can go `panel` mm around is at least panel / π wide.
+const COME_BACK_WIDTH: f64 = 0.25;
+
 /// Measures a section walked point by point. [`advance`](Self::advance)
 /// is cheap; the Richardson lengths are worked out only where a panel ends
 /// or a caller asks ([`length`](Self::length)), since a walk needs them
@@ -57,7 +63,7 @@ impl SectionLength {
         // once the polyline is 2% longer than the chord (a 60° turn makes it
         // 4.7% longer): a straight-ish section skips the arithmetic.
         let ends = chord2 >= self.panel * self.panel
-            || chord2 < 0.81 * self.widest2
+            || (chord2 < 0.81 * self.widest2 && self.widest2 >= COME_BACK_WIDTH * COME_BACK_WIDTH * self.panel * self.panel)
             || walked >= 2.0 * self.panel
             || (chord2 >= 0.25 * self.panel * self.panel && walked * walked >= 1.0404 * chord2 && richardson(&self.points).1);
         if ends {

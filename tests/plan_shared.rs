@@ -100,12 +100,13 @@ fn shared_winglet_every_edge() {
 
 /// Near the tips (|x| > 920) skinny facets sag by up to 1.5 mm and the
 /// section zigzags: the polyline there is up to 27% longer than the
-/// surface. The walk's panel measure (plan::measure) takes most of that
-/// out, but a panel's one middle point still carries the sag: a few points
-/// per edge (0.15%) are up to 1.7% short of the step (notes/plan-decisions.md).
+/// surface. The walk's smoothed panel measure (plan::measure) takes most of
+/// that out, but not the sag of a walk's own end points (a seed or landing
+/// inside a sagging facet): 8–10 points per edge (0.1%) are up to 0.75%
+/// short of the step (notes/plan-decisions.md).
 #[test]
 fn shared_quarter_ellipsoid_every_edge() {
-    check_every_edge("quarter_ellipsoid.stl", 0.02 * S, 0.995);
+    check_every_edge("quarter_ellipsoid.stl", 0.01 * S, 0.998);
 }
 
 #[test]

@@ -9,10 +9,11 @@
 //! panel's length is Richardson's extrapolation of its chord `c` and the
 //! two chords through its middle point `h`, `(4h − c) / 3`. On a circular
 //! arc of turning θ this is the arc within θ⁴/7680; facet-scale zigzag
-//! enters only through three points. A panel ends at a chord of `panel`
-//! mm or where the section has turned by about 60° (tight bends stay near
-//! exact);
-//! on a plane the length is the straight distance, as before.
+//! enters only through three points, and those are smoothed by a
+//! least-squares quadratic of the panel's points where it turns gently.
+//! A panel ends at a chord of `panel` mm or where the section has turned
+//! by about 60° (tight bends stay near exact); on a plane the length is
+//! the straight distance, as before.
 
 use glam::DVec3;
 
@@ -109,15 +110,69 @@ impl SectionLength {
 
 /// A panel's Richardson length `(4h − c) / 3` (never less than its chord
 /// nor more than its polyline: a crease), and whether its two half chords
-/// differ in direction by more than 15°.
+/// differ in direction by more than 15°. With enough points the three are
+/// the panel's [`smoothed`] start, middle and end, so that facet sag at one
+/// point does not enter; where those turn by more, the panel's own points.
 fn richardson(points: &[(f64, DVec3)]) -> (f64, bool) {
     let (first, last) = (points[0].1, points[points.len() - 1]);
+    let chord = first.distance(last.1);
+    let smooth = smoothed(points, chord);
+    if let Some((s0, sm, s1)) = smooth {
+        let (h1, h2) = (sm - s0, s1 - sm);
+        let (l1, l2) = (h1.length(), h2.length());
+        if h1.dot(h2) >= COS_MAX_HALF_TURN * l1 * l2 {
+            // The smoothed ends may sit off the chord: only the bulge counts.
+            let length = chord + 4.0 * (l1 + l2 - s0.distance(s1)) / 3.0;
+            return (length.max(chord).min(last.0), false);
+        }
+    }
     let mid = point_at(points, 0.5 * last.0);
     let (h1, h2) = (mid - first, last.1 - mid);
     let (l1, l2) = (h1.length(), h2.length());
-    let chord = first.distance(last.1);
     let length = ((4.0 * (l1 + l2) - chord) / 3.0).max(chord).min(last.0);
-    (length, h1.dot(h2) < COS_MAX_HALF_TURN * l1 * l2)
+    (length, smooth.is_some() || h1.dot(h2) < COS_MAX_HALF_TURN * l1 * l2)
+}
+
+/// Fewest points of a panel for [`smoothed`].
+const MIN_SMOOTHED: usize = 6;
+
+/// A panel's start, middle and end (at 0, ½ and 1 of its chord) on the
+/// least-squares quadratic of its points' offsets from the chord, each
+/// point weighted by the polyline around it; `None` with fewer than
+/// [`MIN_SMOOTHED`] points or too few distinct ones.
+fn smoothed(points: &[(f64, DVec3)], chord: f64) -> Option<(DVec3, DVec3, DVec3)> {
+    let n = points.len();
+    if n < MIN_SMOOTHED || chord <= 0.0 {
+        return None;
+    }
+    let p0 = points[0].1;
+    let u = (points[n - 1].1 - p0) / chord;
+    // Moments Σ w x^k (k = 0..4) and Σ w x^k · offset (k = 0..2), x in [−½, ½].
+    let (mut m, mut r) = ([0.0; 5], [DVec3::ZERO; 3]);
+    for i in 0..n {
+        let w = 0.5 * (points[(i + 1).min(n - 1)].0 - points[i.saturating_sub(1)].0);
+        let q = points[i].1 - p0;
+        let along = q.dot(u);
+        let (x, off) = (along / chord - 0.5, q - u * along);
+        let x2 = x * x;
+        for (k, xk) in [1.0, x, x2, x2 * x, x2 * x2].into_iter().enumerate() {
+            m[k] += w * xk;
+        }
+        for (k, xk) in [1.0, x, x2].into_iter().enumerate() {
+            r[k] += off * (w * xk);
+        }
+    }
+    let normal = glam::DMat3::from_cols(DVec3::new(m[0], m[1], m[2]), DVec3::new(m[1], m[2], m[3]), DVec3::new(m[2], m[3], m[4]));
+    if normal.determinant().abs() <= 1e-9 * m[0].powi(3) {
+        return None;
+    }
+    let inv = normal.inverse();
+    // The fitted offset at x: Σ_k x^k Σ_j inv[k][j] r[j] (the matrix is symmetric).
+    let at = |x: f64| -> DVec3 {
+        let b = inv * DVec3::new(1.0, x, x * x);
+        r[0] * b.x + r[1] * b.y + r[2] * b.z
+    };
+    Some((p0 + at(-0.5), p0 + u * (0.5 * chord) + at(0.0), p0 + u * chord + at(0.5)))
 }
 
 /// The point of a panel `walked` mm of polyline from its start.

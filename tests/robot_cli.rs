@@ -133,3 +133,16 @@ fn mesh_option_loads_the_part_for_the_link_test() {
     assert!(listing(&d.join("out2")).is_empty());
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn a_planner_refuses_bad_robot_options_before_writing_its_path_file() {
+    let d = scratch("early");
+    let mesh = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes/plate_holes.stl");
+    for flag in ["--smooth-normals=-1", "--speed=0", "--standoff=-5"] {
+        let (code, _, err) = run(&d, &["raster", mesh, "--edge", "1", "--step", "29.4", "-o", "path.json", "--krl", "out", flag]);
+        assert_eq!(code, 2, "{flag}: {err}");
+        assert!(err.contains(flag) && err.trim_end().lines().count() == 1, "the error names the flag: {err}");
+        assert!(!d.join("path.json").exists() && !d.join("out").exists(), "{flag}: nothing is written");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -95,14 +95,9 @@ pub fn run(a: KrlArgs) -> Result<(), String> {
 
 /// Plans the robot program for `path`, writes its files into `out`, prints
 /// warnings to stderr and returns a one-line summary.
-pub fn write_program(path: &Path, mesh: Option<&Mesh>, a: &RobotArgs, out: &FsPath) -> Result<String, String> {
-    let cell = match &a.cell {
-        Some(f) => {
-            let t = std::fs::read_to_string(f).map_err(|e| format!("{}: {e}", f.display()))?;
-            Cell::from_json(&t, &f.display().to_string()).map_err(|e| e.to_string())?
-        }
-        None => Cell::default_cell(),
-    };
+/// The motion, configuration and KRL options the robot arguments ask for,
+/// checked (so a planner can refuse them before it writes anything).
+pub fn robot_options(a: &RobotArgs) -> Result<(MotionParams, ConfigParams, KrlOptions), String> {
     let d = MotionParams::default();
     let motion = MotionParams {
         standoff: a.standoff.unwrap_or(d.standoff),
@@ -117,6 +112,11 @@ pub fn write_program(path: &Path, mesh: Option<&Mesh>, a: &RobotArgs, out: &FsPa
         },
         ..d
     };
+    motion.validate().map_err(|e| match e {
+        // The motion fields the CLI sets have flags of the same names.
+        mft::motion::MotionError::BadParameter { name, value, what } => format!("--{}={value}: {what}", name.replace('_', "-")),
+        other => other.to_string(),
+    })?;
     let mut config = ConfigParams::default();
     if let Some(m) = a.singularity_margin {
         config.singularity_margin = m;
@@ -124,6 +124,18 @@ pub fn write_program(path: &Path, mesh: Option<&Mesh>, a: &RobotArgs, out: &FsPa
     let k = KrlOptions::default();
     let opts = KrlOptions { name: a.name.clone().unwrap_or(k.name), axes: a.axes, max_lines: a.max_lines.unwrap_or(k.max_lines), ..k };
     mft::export::krl::validate_name(&opts.name).map_err(|e| e.to_string())?;
+    Ok((motion, config, opts))
+}
+
+pub fn write_program(path: &Path, mesh: Option<&Mesh>, a: &RobotArgs, out: &FsPath) -> Result<String, String> {
+    let cell = match &a.cell {
+        Some(f) => {
+            let t = std::fs::read_to_string(f).map_err(|e| format!("{}: {e}", f.display()))?;
+            Cell::from_json(&t, &f.display().to_string()).map_err(|e| e.to_string())?
+        }
+        None => Cell::default_cell(),
+    };
+    let (motion, config, opts) = robot_options(a)?;
     let program = plan_program(path, mesh, &cell, &motion, &config).map_err(|e| e.to_string())?;
     let mut files: Vec<(String, String)> = write_krl(&program, &opts).map_err(|e| e.to_string())?.into_iter().map(|f| (f.name, f.text)).collect();
     if a.csv {

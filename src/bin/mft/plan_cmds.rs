@@ -6,7 +6,7 @@ use crate::plan_args::{edge_by_point, EdgeArgs, OutputArgs, SampleArgs};
 use clap::Args;
 use mft::mesh::{load_file, Part};
 use mft::plan::{Centre, CurveParams, PointParams, RasterParams, SpiralParams};
-use crate::krl::{write_program, RobotArgs};
+use crate::krl::{robot_options, write_program, RobotArgs};
 use mft::path::Path;
 use std::io::IsTerminal;
 use std::path::{Path as FsPath, PathBuf};
@@ -17,6 +17,9 @@ fn load(mesh: &FsPath, load: &LoadArgs) -> Result<Part, String> {
 
 /// Writes the path file, then the robot program when `--krl DIR` asks for one.
 fn finish(part: &Part, path: &Path, output: &OutputArgs, krl: Option<&FsPath>, robot: &RobotArgs) -> Result<(), String> {
+    if krl.is_some() {
+        robot_options(robot)?; // bad robot options: refused before any file is written
+    }
     output.write(path)?;
     match krl {
         Some(dir) => {

@@ -116,3 +116,15 @@ export async function pageXY(page, p) {
     return { x: r.left + s.x, y: r.top + s.y, cx: s.x, cy: s.y };
   }, p);
 }
+
+/** Clicks the middle of edge `id` in the planner's view and waits until it is the reference. */
+export async function clickEdge(page, id) {
+  const mid = await page.evaluate((i) => {
+    const e = document.querySelector("mft-planner").mesh.edges[i - 1];
+    const k = Math.floor(e.points.length / 6) * 3;
+    return [e.points[k], e.points[k + 1], e.points[k + 2]];
+  }, id);
+  const at = await pageXY(page, mid);
+  await page.mouse.click(at.x, at.y);
+  await page.waitForFunction((i) => document.querySelector("mft-planner").shadowRoot.querySelector("#edge").value === String(i), id);
+}

@@ -5,7 +5,7 @@ import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { readFile } from "node:fs/promises";
 import { join } from "node:path";
-import { launch, serve, openPage, shadowText, waitStatus, canvasPixels, pageXY, meshes, results } from "./harness.mjs";
+import { launch, serve, openPage, shadowText, waitStatus, canvasPixels, pageXY, clickEdge, meshes, results } from "./harness.mjs";
 
 let browser, server, context, page, errors, caps;
 
@@ -36,15 +36,7 @@ test("first visit opens the bundled winglet with its numbered edges", async () =
 test("a mesh loads through the file input and an edge is picked by clicking it", async () => {
   await planner().locator("input.open").setInputFiles(join(meshes, "plate_holes.stl"));
   await waitStatus(page, /Loaded plate_holes\.stl/);
-  // Click the middle of edge #2 in the view.
-  const mid = await page.evaluate(() => {
-    const e = document.querySelector("mft-planner").mesh.edges[1];
-    const k = Math.floor(e.points.length / 6) * 3;
-    return [e.points[k], e.points[k + 1], e.points[k + 2]];
-  });
-  const at = await pageXY(page, mid);
-  await page.mouse.click(at.x, at.y);
-  await page.waitForFunction(() => document.querySelector("mft-planner").shadowRoot.querySelector("#edge").value === "2");
+  await clickEdge(page, 2);
   assert.equal(await shadowText(page, ".edges button[aria-pressed=true]").then((t) => t.startsWith("#2")), true);
   await shot("02-plate-edge-picked");
 });

@@ -3,7 +3,7 @@
 // forwarded events, picking, passes drawn, no display buffers on the page.
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
-import { launch, serve, openPage, waitStatus, canvasPixels, pageXY } from "./harness.mjs";
+import { launch, serve, openPage, waitStatus, canvasPixels, pageXY, clickEdge } from "./harness.mjs";
 
 let browser, server, page, errors;
 
@@ -101,15 +101,7 @@ test("without a render worker the same view draws on the page: pick, plan, pixel
   await waitStatus(page, /Loaded winglet_holes\.stl/);
   const info = await page.evaluate(() => document.querySelector("mft-planner").viewer.info());
   assert.equal(info.thread, "page");
-  // Click the middle of edge #2.
-  const mid = await page.evaluate(() => {
-    const e = document.querySelector("mft-planner").mesh.edges[1];
-    const k = Math.floor(e.points.length / 6) * 3;
-    return [e.points[k], e.points[k + 1], e.points[k + 2]];
-  });
-  const at = await pageXY(page, mid);
-  await page.mouse.click(at.x, at.y);
-  await page.waitForFunction(() => document.querySelector("mft-planner").shadowRoot.querySelector("#edge").value === "2");
+  await clickEdge(page, 2);
   const caps = await page.evaluate(() => document.querySelector("mft-planner").caps);
   if (!caps.raster) return;
   const path = await page.evaluate(async () => JSON.parse(await document.querySelector("mft-planner").plan({ kind: "raster", edge: 2, step: 60 })));

@@ -46,11 +46,7 @@ fn main() {
     let holes: Vec<usize> = (0..part.boundary.loops.len()).filter(|&l| part.boundary.loops[l].kind == LoopKind::Hole).collect();
     let middle = (0..holes.len())
         .min_by(|&a, &b| {
-            let c = |i: usize| {
-                let lp = &part.boundary.loops[holes[i]];
-                let s: glam::DVec3 = lp.vertices.iter().map(|&v| part.mesh.positions[v as usize]).sum();
-                (s / lp.vertices.len() as f64).distance(mid)
-            };
+            let c = |i: usize| part.boundary.loops[holes[i]].barycentre(&part.mesh).distance(mid);
             c(a).total_cmp(&c(b))
         })
         .unwrap();

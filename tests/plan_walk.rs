@@ -33,8 +33,9 @@ fn walk_on_a_cylinder_lands_at_the_surface_distance_from_the_edge() {
             let WalkEnd::Reached(l) = walk_distance(s, &start_on_edge(&mesh, h), d, true) else { panic!("no point") };
             let theta = l.p.x.atan2(l.p.z);
             let arc = 400.0 * (theta + std::f64::consts::FRAC_PI_3);
-            // The mesh is inscribed: its chord lengths are shorter than the arc.
-            assert!((arc - d).abs() < 0.02 * d.max(10.0) && arc >= d - 1e-9, "d {d} arc {arc}");
+            // Measured on the smooth surface the vertices sample (not on the
+            // inscribed facets, whose chords are shorter than the arc).
+            assert!((arc - d).abs() < 1e-3 * d, "d {d} arc {arc}");
             let Location::Face(f) = l.at else { panic!("in a hole") };
             assert!(distance_to_face(&mesh, f as usize, l.p) < 1e-6);
             assert_eq!(l.n, mesh.normals[f as usize]);

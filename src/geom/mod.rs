@@ -9,4 +9,4 @@ pub mod triangle;
 
 pub use plane::Plane;
 pub use skew::{closest_on_segments, closest_points, SkewClosest};
-pub use triangle::closest_on_triangle;
+pub use triangle::{barycentric, closest_on_triangle};

@@ -1,6 +1,7 @@
 //! Closest point of a triangle to a point (Ericson, "Real-Time Collision
 //! Detection", 5.1.5), used to check and snap points onto mesh faces; and
-//! where a line crosses a triangle (Möller–Trumbore), for links and picking.
+//! where a line crosses a triangle (Möller–Trumbore), for links and picking;
+//! barycentric coordinates, for lifting points onto the smooth surface.
 
 use glam::DVec3;
 
@@ -61,6 +62,22 @@ pub fn line_crosses_triangle(origin: DVec3, dir: DVec3, [a, b, c]: [DVec3; 3], p
         return None;
     }
     Some(e2.dot(q) / det)
+}
+
+/// Barycentric coordinates of `p` in the triangle (projected onto its
+/// plane and clamped to it: a point a rounding error outside gets no
+/// negative weight).
+pub fn barycentric(p: DVec3, [a, b, c]: [DVec3; 3]) -> [f64; 3] {
+    let (e1, e2, q) = (b - a, c - a, p - a);
+    let (d11, d12, d22) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
+    let (q1, q2) = (q.dot(e1), q.dot(e2));
+    let den = d11 * d22 - d12 * d12;
+    if den <= 0.0 {
+        return [1.0, 0.0, 0.0];
+    }
+    let v = ((d22 * q1 - d12 * q2) / den).clamp(0.0, 1.0);
+    let w = ((d11 * q2 - d12 * q1) / den).clamp(0.0, 1.0 - v);
+    [1.0 - v - w, v, w]
 }
 
 #[cfg(test)]

@@ -195,7 +195,7 @@ pub fn from_raw(raw: RawMesh, name: &str, options: &LoadOptions) -> Result<Part,
         repairs.push(format!("split {copies} non-manifold vertices (surfaces touching at a point)"));
     }
     let normals = kept.iter().map(|t| face_normal(&positions, t)).collect();
-    let mesh = Mesh { positions, triangles: kept, normals, opposite };
+    let mesh = Mesh { positions, triangles: kept, normals, opposite, fitted: Default::default() };
     let boundary = find_boundary(&mesh, options);
     Ok(Part { name: name.into(), mesh, boundary, components, non_manifold_edges, repairs, warnings })
 }

@@ -13,6 +13,7 @@ pub mod import;
 mod load;
 mod orient;
 mod split;
+pub mod smooth;
 mod weld;
 
 pub use load::{from_raw, load_bytes, load_file, Component, LoadOptions, Units};
@@ -40,6 +41,9 @@ pub struct Mesh {
     pub normals: Vec<DVec3>,
     /// Twin of each half-edge, or [`NO_HALF_EDGE`].
     pub opposite: Vec<u32>,
+    /// [`Mesh::smooth`], fitted on first use (clear it with
+    /// `Default::default()` after changing `positions`).
+    pub fitted: std::sync::OnceLock<smooth::Smooth>,
 }
 
 impl Mesh {
@@ -49,7 +53,13 @@ impl Mesh {
     pub fn from_triangles(positions: Vec<DVec3>, triangles: Vec<[u32; 3]>) -> Mesh {
         let normals = triangles.iter().map(|t| face_normal(&positions, t)).collect();
         let opposite = topology::pair_half_edges(positions.len(), &triangles);
-        Mesh { positions, triangles, normals, opposite }
+        Mesh { positions, triangles, normals, opposite, fitted: Default::default() }
+    }
+
+    /// The smooth surface the mesh samples (vertex normals, edge bulges:
+    /// [`smooth::Smooth`]), fitted on the first call.
+    pub fn smooth(&self) -> &smooth::Smooth {
+        self.fitted.get_or_init(|| smooth::Smooth::fit(self))
     }
 
     /// An `nx` x `ny` grid of quads mapped by `at(u, v)` with u, v in

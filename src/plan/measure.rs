@@ -5,15 +5,24 @@
 //! skinny facets sag by different amounts (a scan's noise, a coarse
 //! tessellation of a tight curve) the section zigzags and its polyline is
 //! longer than the surface it samples, by up to a quarter on the shared
-//! ellipsoid's tips. So the section is measured in panels instead: each
-//! panel's length is Richardson's extrapolation of its chord `c` and the
-//! two chords through its middle point `h`, `(4h − c) / 3`. On a circular
-//! arc of turning θ this is the arc within θ⁴/7680; facet-scale zigzag
-//! enters only through three points, and those are smoothed by a
-//! least-squares quadratic of the panel's points where it turns gently.
+//! ellipsoid's tips. So the section is measured in panels instead, each
+//! its straight chord plus how much longer than its chord the smooth
+//! surface is there. That bulge is measured on the section's points lifted
+//! onto the smooth surface the vertices sample ([`super::lift`]), by
+//! Richardson's extrapolation of the lifted chord `c` and the two chords
+//! through the middle `h`, `(4h − c) / 3`: on a circular arc of turning θ
+//! within θ⁴/7680 of the arc. The middle and ends are smoothed by a
+//! least-squares quadratic of the panel's lifted points where it turns
+//! gently, so that what sag is left enters through no single point.
 //! A panel ends at a chord of `panel` mm or where the section has turned
 //! by about 60° (tight bends stay near exact); on a plane the length is
-//! the straight distance, as before.
+//! the straight distance.
+//!
+//! Why the chord between the mesh points and not between the lifted ones:
+//! path points lie on the facets, and the spacing a user measures between
+//! passes is between those points. Where both ends of a walk sit in facets
+//! sagging 1 mm under a surface of radius 250 mm, the lifted chord would be
+//! 0.4% longer than the one between the points.
 
 use glam::DVec3;
 
@@ -37,26 +46,95 @@ pub struct SectionLength {
     panel: f64,
     /// Length of the panels already closed.
     closed: f64,
-    /// The current panel's points: section length walked (raw polyline), position.
-    points: Vec<(f64, DVec3)>,
+    /// The current panel.
+    points: Panel,
     /// The longest chord of the current panel so far, squared.
     widest2: f64,
-    /// When the last point closed a panel: that panel's points and the
-    /// length before it (for [`length_before`](Self::length_before)).
-    previous: Option<(Vec<(f64, DVec3)>, f64)>,
+    /// When the last point closed a panel: that panel and the length
+    /// before it (for [`length_before`](Self::length_before)).
+    previous: Option<(Panel, f64)>,
+    /// A closed panel's room, for the next.
+    spare: Panel,
+}
+
+/// A panel's points: on the mesh and lifted (only once some point is
+/// lifted at all: on flat ground the two are the same), each with the
+/// length of polyline walked to it from the panel's start.
+#[derive(Debug, Clone, Default)]
+struct Panel {
+    mesh: Vec<(f64, DVec3)>,
+    /// Empty until a point is lifted.
+    lifted: Vec<(f64, DVec3)>,
+}
+
+impl Panel {
+    /// Empties the panel (keeping its room) and starts it at `p` (lifted: `q`).
+    fn restart(&mut self, p: DVec3, q: DVec3) {
+        self.mesh.clear();
+        self.lifted.clear();
+        self.mesh.push((0.0, p));
+        if q != p {
+            self.lifted.push((0.0, q));
+        }
+    }
+
+    fn push(&mut self, p: DVec3, raw: f64, q: DVec3) {
+        if q != p && self.lifted.is_empty() {
+            self.lifted.extend_from_slice(&self.mesh);
+        }
+        if let Some(&(walked, last)) = self.lifted.last() {
+            self.lifted.push((walked + q.distance(last), q));
+        }
+        let walked = self.mesh[self.mesh.len() - 1].0 + raw;
+        self.mesh.push((walked, p));
+    }
+
+    fn len(&self) -> usize {
+        self.mesh.len()
+    }
+
+    /// The mesh chord plus the lifted points' Richardson length less their
+    /// chord, and whether they turn by more than 15° over the panel.
+    fn length(&self) -> (f64, bool) {
+        self.length_of(self.len())
+    }
+
+    /// As [`length`](Self::length), for the panel's first `n` points.
+    fn length_of(&self, n: usize) -> (f64, bool) {
+        if self.lifted.is_empty() {
+            return richardson(&self.mesh[..n]);
+        }
+        let chord = |v: &[(f64, DVec3)]| v[0].1.distance(v[n - 1].1);
+        let (along, turns) = richardson(&self.lifted[..n]);
+        (chord(&self.mesh) + (along - chord(&self.lifted)).max(0.0), turns)
+    }
+
+    /// At least [`length`](Self::length): the polyline, or the mesh chord
+    /// and the lifted polyline's excess over its chord.
+    fn upper_bound(&self) -> f64 {
+        let n = self.len();
+        match self.lifted.last() {
+            None => self.mesh[n - 1].0,
+            Some(&(walked, last)) => self.mesh[0].1.distance(self.mesh[n - 1].1) + (walked - self.lifted[0].1.distance(last)).max(0.0),
+        }
+    }
 }
 
 impl SectionLength {
-    /// Starts at `start`; panels with chords of at most `panel` mm.
-    pub fn new(start: DVec3, panel: f64) -> SectionLength {
-        SectionLength { panel: panel.max(1e-9), closed: 0.0, points: vec![(0.0, start)], widest2: 0.0, previous: None }
+    /// Starts at `start` (lifted onto the smooth surface: `lifted`);
+    /// panels with chords of at most `panel` mm.
+    pub fn new(start: DVec3, lifted: DVec3, panel: f64) -> SectionLength {
+        let mut points = Panel::default();
+        points.restart(start, lifted);
+        SectionLength { panel: panel.max(1e-9), closed: 0.0, points, widest2: 0.0, previous: None, spare: Panel::default() }
     }
 
-    /// Adds `p`, the next point of the section, `raw` mm of polyline after the previous one.
-    pub fn advance(&mut self, p: DVec3, raw: f64) {
-        let walked = self.points[self.points.len() - 1].0 + raw;
-        self.points.push((walked, p));
-        let chord2 = self.points[0].1.distance_squared(p);
+    /// Adds `p`, the next point of the section, `raw` mm of polyline after
+    /// the previous one, and `lifted`, the point of the smooth surface over it.
+    pub fn advance(&mut self, p: DVec3, raw: f64, lifted: DVec3) {
+        self.points.push(p, raw, lifted);
+        let walked = self.points.mesh[self.points.len() - 1].0;
+        let chord2 = self.points.mesh[0].1.distance_squared(p);
         self.widest2 = self.widest2.max(chord2);
         // A panel ends at its full chord, where the section has turned far,
         // where it comes back toward the panel's start (a tight tube), or
@@ -66,18 +144,20 @@ impl SectionLength {
         let ends = chord2 >= self.panel * self.panel
             || (chord2 < 0.81 * self.widest2 && self.widest2 >= COME_BACK_WIDTH * COME_BACK_WIDTH * self.panel * self.panel)
             || walked >= 2.0 * self.panel
-            || (chord2 >= 0.25 * self.panel * self.panel && walked * walked >= 1.0404 * chord2 && richardson(&self.points).1);
+            || (chord2 >= 0.25 * self.panel * self.panel && walked * walked >= 1.0404 * chord2 && self.points.length().1);
         if ends {
             let before = self.closed;
-            self.closed += richardson(&self.points).0;
-            let done = std::mem::take(&mut self.points);
-            self.points = self.previous.take().map(|(v, _)| v).unwrap_or_default();
-            self.points.clear();
-            self.points.push((0.0, p));
+            self.closed += self.points.length().0;
+            let mut next = match self.previous.take() {
+                Some((v, _)) => v,
+                None => std::mem::take(&mut self.spare),
+            };
+            next.restart(p, lifted);
+            let done = std::mem::replace(&mut self.points, next);
             self.widest2 = 0.0;
             self.previous = Some((done, before));
-        } else {
-            self.previous = None;
+        } else if let Some((v, _)) = self.previous.take() {
+            self.spare = v;
         }
     }
 
@@ -85,26 +165,65 @@ impl SectionLength {
     pub fn length(&self) -> f64 {
         match self.points.len() {
             1 => self.closed,
-            _ => self.closed + richardson(&self.points).0,
+            _ => self.closed + self.points.length().0,
         }
     }
 
     /// The measured length from the start to the point before the last.
     pub fn length_before(&self) -> f64 {
         let (points, base) = match &self.previous {
-            Some((v, before)) => (&v[..], *before),
-            None => (&self.points[..], self.closed),
+            Some((v, before)) => (v, *before),
+            None => (&self.points, self.closed),
         };
         match points.len() {
             0..=2 => base,
-            n => base + richardson(&points[..n - 1]).0,
+            n => base + points.length_of(n - 1).0,
         }
     }
 
+    /// The panel holding the last point added: the length before it and
+    /// its first point.
+    pub fn last_panel(&self) -> (f64, DVec3) {
+        match &self.previous {
+            Some((v, before)) => (*before, v.mesh[0].1),
+            None => (self.closed, self.points.mesh[0].1),
+        }
+    }
+
+    /// The measured length from the start to `p` (lifted: `lifted`), a
+    /// point on the section between the last two points added, `raw` mm of
+    /// polyline after the one before the last.
+    pub fn length_ending_at(&mut self, p: DVec3, raw: f64, lifted: DVec3) -> f64 {
+        let (points, base) = match &mut self.previous {
+            Some((v, before)) => (v, *before),
+            None => (&mut self.points, self.closed),
+        };
+        let n = points.len();
+        if n < 2 {
+            return base;
+        }
+        // The last point swapped for p while the panel is measured.
+        let walked = points.mesh[n - 2].0 + raw;
+        let kept = std::mem::replace(&mut points.mesh[n - 1], (walked, p));
+        let lifts = !points.lifted.is_empty();
+        let kept_lifted = lifts.then(|| {
+            let l = &mut points.lifted;
+            let w = l[n - 2].0 + lifted.distance(l[n - 2].1);
+            std::mem::replace(&mut l[n - 1], (w, lifted))
+        });
+        let length = base + points.length().0;
+        points.mesh[n - 1] = kept;
+        if let Some(k) = kept_lifted {
+            points.lifted[n - 1] = k;
+        }
+        length
+    }
+
     /// At least [`length`](Self::length), without the arithmetic: the
-    /// closed panels and the raw polyline since.
+    /// closed panels, and the current one's chord and how much longer than
+    /// its chord the lifted polyline is.
     pub fn upper_bound(&self) -> f64 {
-        self.closed + self.points[self.points.len() - 1].0
+        self.closed + self.points.upper_bound()
     }
 }
 
@@ -194,10 +313,10 @@ mod tests {
             let rr = r + if i % 2 == 1 { wiggle } else { 0.0 };
             DVec3::new(rr * a.cos(), rr * a.sin(), 0.0)
         };
-        let mut m = SectionLength::new(at(0), panel);
+        let mut m = SectionLength::new(at(0), at(0), panel);
         let mut before = 0.0;
         for i in 1..=n {
-            m.advance(at(i), at(i).distance(at(i - 1)));
+            m.advance(at(i), at(i).distance(at(i - 1)), at(i));
             // The lengths grow, and the cheap bound is one.
             assert!(m.length_before() == before && m.length() >= before - 1e-9 && m.upper_bound() >= m.length());
             before = m.length();
@@ -207,9 +326,10 @@ mod tests {
 
     #[test]
     fn a_straight_section_measures_its_length() {
-        let mut m = SectionLength::new(DVec3::ZERO, 10.0);
+        let mut m = SectionLength::new(DVec3::ZERO, DVec3::ZERO, 10.0);
         for i in 1..=37 {
-            m.advance(DVec3::new(0.7 * i as f64, 0.0, 0.0), 0.7);
+            let p = DVec3::new(0.7 * i as f64, 0.0, 0.0);
+            m.advance(p, 0.7, p);
             assert!((m.length() - 0.7 * i as f64).abs() < 1e-12);
         }
     }
@@ -243,5 +363,32 @@ mod tests {
         };
         assert!(polyline > 1.1 * r * turn);
         assert!((zig - r * turn).abs() < 0.025 * r * turn, "{zig} vs {}", r * turn);
+    }
+
+    #[test]
+    fn a_section_on_sagging_facets_measures_its_chord_and_the_smooth_bulge() {
+        // The section crosses a 10°-faceted circle of radius 100 (facets
+        // sag up to 0.38 mm); its points lifted onto the circle. The length
+        // is the straight chord between the (sunken) end points plus how
+        // much longer than its chord the arc is.
+        let r = 100.0;
+        let on = |a: f64| DVec3::new(r * a.cos(), r * a.sin(), 0.0);
+        let facet = 10f64.to_radians();
+        let sunk = |a: f64| {
+            let k = (a / facet).floor();
+            on(k * facet).lerp(on((k + 1.0) * facet), (a - k * facet) / facet)
+        };
+        let (start, end) = (0.013, 0.31);
+        let angles: Vec<f64> = (0..=12).map(|i| start + (end - start) * i as f64 / 12.0).collect();
+        let mut m = SectionLength::new(sunk(start), on(start), 50.0);
+        for w in angles.windows(2) {
+            m.advance(sunk(w[1]), sunk(w[1]).distance(sunk(w[0])), on(w[1]));
+        }
+        let turn = end - start;
+        let expected = sunk(start).distance(sunk(end)) + r * turn - on(start).distance(on(end));
+        assert!((m.length() - expected).abs() < 1e-3, "{} vs {expected}", m.length());
+        // The chord between the sunken end points makes that shorter than
+        // the arc: it is the 3D spacing between points on the facets.
+        assert!(r * turn - expected > 0.02);
     }
 }

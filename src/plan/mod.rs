@@ -6,6 +6,7 @@
 //! reference by walks perpendicular to it; rasters repeat the offset.
 
 pub mod curve;
+pub mod lift;
 pub mod measure;
 mod error;
 pub mod metrics;

@@ -6,8 +6,9 @@
 use super::curve::{extend_ends, resample_params, split_at_holes, Ends, SegmentGrid};
 use super::error::positive;
 use super::resample::{default_max_gap, default_tolerance};
+use super::lift;
 use super::measure::SectionLength;
-use super::walk::{walk_section, WalkStart, MAX_PANEL};
+use super::walk::{lifted, walk_section, WalkStart, MAX_PANEL};
 use super::{Location, Mark, PlanError, Surface};
 use crate::geom::{closest_on_triangle, Plane};
 use crate::mesh::boundary::LoopKind;
@@ -155,12 +156,13 @@ fn radial_points(s: Surface, b: DVec3, at: Location, u: DVec3, n: DVec3, first: 
             next += pitch;
         }
     }
-    let mut measure = SectionLength::new(b, pitch.min(MAX_PANEL));
+    let smooth = s.mesh.smooth();
+    let mut measure = SectionLength::new(b, lifted(s, start.at, b), pitch.min(MAX_PANEL));
     walk_section(s, &start, true, |ch| {
         if let Location::Face(f) = ch.at {
             last_n = s.mesh.normals[f as usize];
         }
-        measure.advance(ch.b, ch.len);
+        measure.advance(ch.b, ch.len, lift::on_edge(s.mesh, smooth, ch.edge as usize, ch.b));
         if measure.upper_bound() < next {
             return true;
         }

@@ -1,6 +1,8 @@
 //! The plane-section walk (paper §3, Figs. 5–6): from a point on the mesh,
 //! follow the section of the mesh by a cutting plane (Eqs. 1–3) triangle to
-//! triangle through the half-edge twins, adding chord lengths.
+//! triangle through the half-edge twins; its length is measured in panels
+//! on the smooth surface over the facets ([`SectionLength`]), and the point
+//! at the distance asked for is interpolated on the last chord.
 //!
 //! Degenerate cuts (the plane through a vertex or along an edge) are
 //! resolved by classifying each vertex once as `signed distance >= 0`: every
@@ -10,6 +12,7 @@
 //! along the plane to the nearest crossing of that hole's loop ahead and
 //! goes on there; the gap counts as its straight chord.
 
+use super::lift;
 use super::measure::SectionLength;
 use super::{Location, Surface, EPS};
 use crate::geom::Plane;
@@ -40,6 +43,8 @@ pub struct Chord {
     pub before: f64,
     /// `|b − a|`, mm.
     pub len: f64,
+    /// The half-edge `b` lies on.
+    pub edge: u32,
 }
 
 /// Why a section walk ended.
@@ -75,9 +80,9 @@ pub fn walk_section(s: Surface, start: &WalkStart, bridge: bool, mut visit: impl
     };
     let mut c = start.p;
     let mut walked = 0.0;
-    let mut emit = |a: DVec3, b: DVec3, at: Location, walked: &mut f64, dir: &mut DVec3| -> bool {
+    let mut emit = |a: DVec3, (edge, b): (usize, DVec3), at: Location, walked: &mut f64, dir: &mut DVec3| -> bool {
         let len = a.distance(b);
-        let go = visit(&Chord { a, b, at, before: *walked, len });
+        let go = visit(&Chord { a, b, at, before: *walked, len, edge: edge as u32 });
         *walked += len;
         if len > EPS {
             *dir = (b - a) / len;
@@ -90,7 +95,7 @@ pub fn walk_section(s: Surface, start: &WalkStart, bridge: bool, mut visit: impl
             let Some((h, x)) = cut.exit_from_interior(f as usize, c, dir) else {
                 return SectionEnd::Lost;
             };
-            if !emit(c, x, Location::Face(f), &mut walked, &mut dir) {
+            if !emit(c, (h, x), Location::Face(f), &mut walked, &mut dir) {
                 return SectionEnd::Stopped;
             }
             c = x;
@@ -100,13 +105,13 @@ pub fn walk_section(s: Surface, start: &WalkStart, bridge: bool, mut visit: impl
             let Some((hb, y)) = cut.jump(l, c, dir) else {
                 return SectionEnd::Boundary { at: c, half_edge: NO_HALF_EDGE, length: 0.0 };
             };
-            if !emit(c, y, Location::Hole(l), &mut walked, &mut dir) {
+            if !emit(c, (hb, y), Location::Hole(l), &mut walked, &mut dir) {
                 return SectionEnd::Stopped;
             }
             c = y;
             let g = hb / 3;
             let (h, x) = cut.exit_after_entry(hb);
-            if !emit(c, x, Location::Face(g as u32), &mut walked, &mut dir) {
+            if !emit(c, (h, x), Location::Face(g as u32), &mut walked, &mut dir) {
                 return SectionEnd::Stopped;
             }
             c = x;
@@ -126,7 +131,7 @@ pub fn walk_section(s: Surface, start: &WalkStart, bridge: bool, mut visit: impl
             let Some((hb, y)) = cut.jump(l, c, dir) else {
                 return SectionEnd::Boundary { at: c, half_edge: h_out as u32, length: walked };
             };
-            if !emit(c, y, Location::Hole(l), &mut walked, &mut dir) {
+            if !emit(c, (hb, y), Location::Hole(l), &mut walked, &mut dir) {
                 return SectionEnd::Stopped;
             }
             c = y;
@@ -137,7 +142,7 @@ pub fn walk_section(s: Surface, start: &WalkStart, bridge: bool, mut visit: impl
             return SectionEnd::Closed { length: walked };
         }
         let (h, x) = cut.exit_after_entry(entry);
-        if !emit(c, x, Location::Face(g as u32), &mut walked, &mut dir) {
+        if !emit(c, (h, x), Location::Face(g as u32), &mut walked, &mut dir) {
             return SectionEnd::Stopped;
         }
         c = x;
@@ -181,7 +186,8 @@ pub const MAX_PANEL: f64 = 50.0;
 /// point at exactly that length (paper §3: "a point that is exactly at the
 /// set distance is calculated through interpolation"). Lengths, here and in
 /// the returned ends and gaps, are [`SectionLength`]'s, in panels of at most
-/// `distance` (and [`MAX_PANEL`]).
+/// `distance` (and [`MAX_PANEL`]), measured on the smooth surface over the
+/// facets ([`lift`]).
 pub fn walk_distance(s: Surface, start: &WalkStart, distance: f64, bridge: bool) -> WalkEnd {
     let mut landing = None;
     let mut last_n = match start.at {
@@ -189,9 +195,10 @@ pub fn walk_distance(s: Surface, start: &WalkStart, distance: f64, bridge: bool)
         Location::Hole(_) => DVec3::ZERO,
     };
     let mut gap: Option<(f64, f64)> = None;
-    let mut measure = SectionLength::new(start.p, distance.min(MAX_PANEL));
+    let smooth = s.mesh.smooth();
+    let mut measure = SectionLength::new(start.p, lifted(s, start.at, start.p), distance.min(MAX_PANEL));
     let end = walk_section(s, start, bridge, |ch| {
-        measure.advance(ch.b, ch.len);
+        measure.advance(ch.b, ch.len, lift::on_edge(s.mesh, smooth, ch.edge as usize, ch.b));
         match ch.at {
             Location::Face(f) => last_n = s.mesh.normals[f as usize],
             Location::Hole(_) if gap.is_none() => gap = Some((measure.length_before(), measure.length())),
@@ -204,8 +211,7 @@ pub fn walk_distance(s: Surface, start: &WalkStart, distance: f64, bridge: bool)
         if measured < distance {
             return true;
         }
-        let len = measured - before;
-        let t = if len > 0.0 { ((distance - before) / len).clamp(0.0, 1.0) } else { 0.0 };
+        let t = landing_parameter(s, &mut measure, ch, before, measured, distance);
         let dir = if ch.len > 0.0 { (ch.b - ch.a) / ch.len } else { start.toward.normalize_or_zero() };
         landing = Some(Landing { p: ch.a.lerp(ch.b, t), at: ch.at, n: last_n, dir, gap });
         false
@@ -216,6 +222,47 @@ pub fn walk_distance(s: Surface, start: &WalkStart, distance: f64, bridge: bool)
         (None, SectionEnd::Closed { .. }) => WalkEnd::Closed { length: measure.length() },
         (None, _) => WalkEnd::Lost,
     }
+}
+
+/// `p`, at `at`, lifted onto the smooth surface (a bridged point as it is).
+pub fn lifted(s: Surface, at: Location, p: DVec3) -> DVec3 {
+    match at {
+        Location::Face(f) => lift::in_facet(s.mesh, s.mesh.smooth(), f as usize, p),
+        Location::Hole(_) => p,
+    }
+}
+
+/// Where along chord `ch` (measured `before` at its start and `measured`
+/// at its end) the measured length is `distance`. The bulge a panel adds
+/// to its chord grows as the cube of its length (s³/24R² on an arc), so
+/// the straight interpolation along the chord is off by about ¾ of the
+/// panel's bulge times (chord / panel)²; where that is over 1e-4 of the
+/// walk (facets about as wide as a walk on a tight curve) a few secant
+/// steps on the length measured to the point correct it.
+fn landing_parameter(s: Surface, measure: &mut SectionLength, ch: &Chord, before: f64, measured: f64, distance: f64) -> f64 {
+    let (mut t0, mut l0, mut t1, mut l1) = (0.0, before, 1.0, measured);
+    let mut t = if l1 > l0 { ((distance - l0) / (l1 - l0)).clamp(0.0, 1.0) } else { 0.0 };
+    let (base, start) = measure.last_panel();
+    let panel = measured - base;
+    let bulge = panel - start.distance(ch.b);
+    let off = 0.75 * bulge * (ch.len / panel.max(EPS)).powi(2);
+    if off <= 1e-4 * distance || !matches!(ch.at, Location::Face(_)) {
+        return t;
+    }
+    for _ in 0..3 {
+        let p = ch.a.lerp(ch.b, t);
+        let l = measure.length_ending_at(p, t * ch.len, lifted(s, ch.at, p));
+        if (l - distance).abs() <= 1e-6 * distance {
+            break;
+        }
+        // Keep the two nearest the target on either side.
+        if l < distance { (t0, l0) = (t, l) } else { (t1, l1) = (t, l) }
+        if l1 <= l0 {
+            break;
+        }
+        t = (t0 + (distance - l0) / (l1 - l0) * (t1 - t0)).clamp(t0, t1);
+    }
+    t
 }
 
 /// A plane cutting a surface: vertex sides and edge crossings.

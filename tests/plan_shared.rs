@@ -106,7 +106,7 @@ fn shared_winglet_every_edge() {
 /// short of the step (notes/plan-decisions.md).
 #[test]
 fn shared_quarter_ellipsoid_every_edge() {
-    check_every_edge("quarter_ellipsoid.stl", 0.01 * S, 0.998);
+    check_every_edge("quarter_ellipsoid.stl", 0.005 * S, 1.0);
 }
 
 #[test]

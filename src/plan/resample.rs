@@ -40,6 +40,12 @@ const WINDOW: usize = 64;
 /// marks leaves the surface (past a hole's edge): a straight chord there
 /// would leave the mesh.
 pub fn resample(s: Surface, marks: &[Mark], r: &Resample) -> Vec<Vec<Mark>> {
+    resample_with(s, marks, r, &|_, _| {})
+}
+
+/// As [`resample`], with `adjust(marks, dense)` called on each piece's
+/// marks and mesh-edge crossings before they are thinned.
+pub fn resample_with(s: Surface, marks: &[Mark], r: &Resample, adjust: &dyn Fn(&[Mark], &mut Vec<Mark>)) -> Vec<Vec<Mark>> {
     let mut pieces = Vec::new();
     let mut dense = Vec::with_capacity(marks.len() * 4);
     let Some(first) = marks.first() else { return pieces };
@@ -51,6 +57,7 @@ pub fn resample(s: Surface, marks: &[Mark], r: &Resample) -> Vec<Vec<Mark>> {
             if let Some(x) = boundary_toward(s, &w[0], &w[1], &mut dense) {
                 dense.push(x);
             }
+            adjust(marks, &mut dense);
             pieces.push(thin(s, &dense, r));
             dense.clear();
             let mut back = Vec::new();
@@ -62,6 +69,7 @@ pub fn resample(s: Surface, marks: &[Mark], r: &Resample) -> Vec<Vec<Mark>> {
             dense.push(w[1]);
         }
     }
+    adjust(marks, &mut dense);
     pieces.push(thin(s, &dense, r));
     pieces.retain(|p| !p.is_empty());
     pieces

@@ -112,7 +112,7 @@ pub fn spiral_pass(s: Surface, p: &SpiralParams) -> Result<Pass, PlanError> {
     let turns = radial.iter().map(Vec::len).max().unwrap_or(0);
     let empty: [Vec<DVec3>; 0] = [];
     let no_reference = SegmentGrid::new(&empty, 1.0);
-    let ends = Ends { near: &no_reference, along: &no_reference, d: pitch, reach: 3.0 * pitch, step: (0.25 * pitch).min(r.max_gap) };
+    let ends = Ends { near: &no_reference, along: &no_reference, d: pitch, reach: 3.0 * pitch, step: (0.25 * pitch).min(r.max_gap), level: None };
     let mut segments = Vec::new();
     let mut run: Vec<Mark> = Vec::new();
     let mut flush = |run: &mut Vec<Mark>| {

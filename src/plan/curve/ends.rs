@@ -7,7 +7,8 @@ use super::RAY;
 use super::grid::SegmentGrid;
 use crate::geom::{closest_points, Plane};
 use crate::path::Segment;
-use crate::plan::resample::{resample, Resample};
+use super::level::Level;
+use crate::plan::resample::{resample_with, Resample};
 use crate::plan::walk::{walk_distance, walk_section, SectionEnd, WalkEnd, WalkStart};
 use crate::plan::{Location, Mark, Surface, EPS};
 use glam::DVec3;
@@ -24,6 +25,8 @@ pub(crate) struct Ends<'a> {
     pub(crate) reach: f64,
     /// Length of each walk of an extension, mm.
     pub(crate) step: f64,
+    /// How to level the pass between its points, if it is an offset at `d`.
+    pub(crate) level: Option<&'a Level<'a>>,
 }
 
 /// Extends both ends of a run to the boundary (paper Fig. 7), continuing
@@ -177,7 +180,7 @@ fn to_boundary(s: Surface, end: &Mark, dir: DVec3, ends: &Ends, limit: f64) -> V
 /// The zero of `f` between `a` and `b` (values of opposite sign), by the
 /// Illinois variant of regula falsi: a handful of evaluations for the nearly
 /// linear distance along a short boundary segment.
-fn root_on_segment(f: &dyn Fn(DVec3) -> f64, a: DVec3, fa: f64, b: DVec3, fb: f64) -> DVec3 {
+pub(crate) fn root_on_segment(f: &dyn Fn(DVec3) -> f64, a: DVec3, fa: f64, b: DVec3, fb: f64) -> DVec3 {
     let (mut a, mut fa, mut b, mut fb) = (a, fa, b, fb);
     let mut side = 0;
     for _ in 0..50 {
@@ -293,7 +296,12 @@ pub(crate) fn split_at_holes(s: Surface, run: &[Mark], r: &Resample, ends: &Ends
             let (q, v) = (run[j - 1], run[j]);
             stretch.extend(to_hole(s, &q, v.p, ends));
         }
-        for dense in resample(s, &stretch, r) {
+        let level = |marks: &[Mark], dense: &mut Vec<Mark>| {
+            if let Some(l) = ends.level {
+                l.level(s, marks, dense, r.max_gap);
+            }
+        };
+        for dense in resample_with(s, &stretch, r, &level) {
             segments.push(Segment { points: dense.iter().filter_map(Mark::path_point).collect() });
             next.extend_from_slice(&dense);
         }

@@ -10,7 +10,8 @@
 //!
 //! Here: the offset put together. The reference and its seeds are in
 //! `reference.rs`, the walks from the seeds in `runs.rs`, the ends and hole
-//! splits in `ends.rs`, the grid of reference segments in `grid.rs`.
+//! splits in `ends.rs`, the grid of reference segments in `grid.rs`, and
+//! the levelling of the pass between its points (facet sag) in `level.rs`.
 
 use super::error::positive;
 use super::resample::{default_max_gap, default_tolerance, resample, Resample};
@@ -23,10 +24,12 @@ use serde::{Deserialize, Serialize};
 
 mod ends;
 mod grid;
+mod level;
 mod reference;
 mod runs;
 
 pub(crate) use ends::{extend_ends, split_at_holes, Ends};
+use level::Level;
 pub use grid::SegmentGrid;
 pub use reference::{seed_start, Reference, Seed};
 pub use runs::{walk_runs, walk_runs_and_fills};
@@ -109,7 +112,11 @@ pub fn offset(s: Surface, reference: &Reference, d: f64, r: &Resample) -> Offset
     let grid = SegmentGrid::tagged(&lines, &tags, 2.3 * d);
     let longest = reference.polylines.iter().flat_map(|l| l.windows(2)).map(|w| w[0].distance(w[1])).fold(0.0, f64::max);
     let step = (0.25 * d).min(r.max_gap).max(1e-3);
-    let ends = Ends { near: &grid, along: &grid, d, reach: 3.0 * d + 2.0 * longest, step };
+    // Levelling measures from the reference as it is, continued past its
+    // ends as the ends' slide does.
+    let exact_lines = joined_end_rays(&reference.polylines, d);
+    let level = Level::new(&exact_lines, d);
+    let ends = Ends { near: &grid, along: &grid, d, reach: 3.0 * d + 2.0 * longest, step, level: Some(&level) };
     let mut out = Offset::default();
     let (runs, fills, closing) = walk_runs_and_fills(s, reference, d, &grid);
     for mut run in runs {
@@ -146,7 +153,7 @@ pub fn offset(s: Surface, reference: &Reference, d: f64, r: &Resample) -> Offset
     // straight on to the boundary, without sliding or keeping clear.
     let none: [Vec<DVec3>; 0] = [];
     let no_grid = SegmentGrid::new(&none, 1.0);
-    let close_ends = Ends { near: &no_grid, along: &no_grid, ..ends };
+    let close_ends = Ends { near: &no_grid, along: &no_grid, level: None, ..ends };
     for mut run in closing {
         extend_ends(s, &mut run, &close_ends);
         for piece in resample(s, &run, r) {
@@ -192,23 +199,36 @@ pub const RAY: u32 = 1;
 fn with_end_rays(lines: &[Vec<DVec3>], d: f64) -> Vec<Vec<DVec3>> {
     let mut out = lines.to_vec();
     for line in lines {
-        let (Some(&first), Some(&last)) = (line.first(), line.last()) else { continue };
-        let back = |ends: &mut dyn Iterator<Item = &DVec3>, from: DVec3| {
-            let mut dir = None;
-            for &p in ends {
-                dir = (from - p).try_normalize();
-                if from.distance(p) >= 0.25 * d {
-                    break;
-                }
-            }
-            dir
-        };
-        if let Some(dir) = back(&mut line.iter().skip(1), first) {
-            out.push(vec![first, first + 2.0 * d * dir]);
-        }
-        if let Some(dir) = back(&mut line.iter().rev().skip(1), last) {
-            out.push(vec![last, last + 2.0 * d * dir]);
-        }
+        let (head, tail) = end_rays(line, d);
+        out.extend(head.into_iter().chain(tail).map(|[a, b]| vec![a, b]));
     }
     out
+}
+
+/// Each line with its end rays' far points put before and after it.
+fn joined_end_rays(lines: &[Vec<DVec3>], d: f64) -> Vec<Vec<DVec3>> {
+    lines
+        .iter()
+        .map(|line| {
+            let (head, tail) = end_rays(line, d);
+            head.map(|r| r[1]).into_iter().chain(line.iter().copied()).chain(tail.map(|r| r[1])).collect()
+        })
+        .collect()
+}
+
+/// The rays (start and far point, `2 d` long) continuing a line past its
+/// first and last points, along its direction over the last quarter step.
+fn end_rays(line: &[DVec3], d: f64) -> (Option<[DVec3; 2]>, Option<[DVec3; 2]>) {
+    let (Some(&first), Some(&last)) = (line.first(), line.last()) else { return (None, None) };
+    let back = |ends: &mut dyn Iterator<Item = &DVec3>, from: DVec3| {
+        let mut dir = None;
+        for &p in ends {
+            dir = (from - p).try_normalize();
+            if from.distance(p) >= 0.25 * d {
+                break;
+            }
+        }
+        dir.map(|dir| [from, from + 2.0 * d * dir])
+    };
+    (back(&mut line.iter().skip(1), first), back(&mut line.iter().rev().skip(1), last))
 }

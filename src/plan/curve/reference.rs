@@ -14,6 +14,8 @@ pub struct Seed {
     pub mark: Mark,
     /// Unit tangent of the reference (the cutting plane's normal).
     pub tangent: DVec3,
+    /// The segment of its piece's polyline the seed lies on.
+    pub segment: usize,
 }
 
 /// What curves are offset from: pieces of seeds, and the reference
@@ -47,7 +49,8 @@ impl Reference {
             let n = mesh.normals[f as usize];
             let away = n.cross(tangent).normalize_or_zero();
             let mark = Mark { p: 0.5 * (pa + pb), at: Location::Face(f), n, away };
-            r.pieces.last_mut().unwrap().push(Seed { mark, tangent });
+            let segment = r.polylines.last().map_or(0, |l| l.len() - 1);
+            r.pieces.last_mut().unwrap().push(Seed { mark, tangent, segment });
             r.polylines.last_mut().unwrap().push(pb);
         }
         if r.pieces.is_empty() {
@@ -88,7 +91,7 @@ impl Reference {
                     let a = (0..i).rev().find(|&j| marks[j].p.distance(p) >= h).unwrap_or(0);
                     let b = (i + 1..n).find(|&j| marks[j].p.distance(p) >= h).unwrap_or(n - 1);
                     let tangent = (marks[b].p - marks[a].p).try_normalize()?;
-                    Some(Seed { mark: marks[i], tangent })
+                    Some(Seed { mark: marks[i], tangent, segment: i.min(n.saturating_sub(2)) })
                 })
                 .collect();
             if !seeds.is_empty() {

@@ -1,13 +1,15 @@
 //! The raw offset (paper §3, Fig. 6): a walk of length `d` from every seed,
-//! in runs broken where a walk fails; loops and fold-backs of a concave
-//! offset dropped, their corners put back (skew lines, Eqs. 4–9); and the
-//! fill and closing runs beside holes and before the far boundary.
+//! in runs broken where a walk fails; landings walked on where the
+//! reference bends toward them; loops and fold-backs of a concave offset
+//! dropped, their corners put back (skew lines, Eqs. 4–9); and the fill
+//! and closing runs beside holes and before the far boundary.
 
 use super::RAY;
 use super::grid::SegmentGrid;
-use super::reference::{seed_start, Reference};
+use super::reference::{seed_start, Reference, Seed};
 use crate::geom::{closest_points, Plane};
-use crate::plan::walk::{walk_distance, WalkEnd, WalkStart};
+use crate::plan::resample::segment_distance;
+use crate::plan::walk::{walk_distance, Landing, WalkEnd, WalkStart};
 use crate::plan::{Location, Mark, Surface, EPS};
 use glam::DVec3;
 
@@ -101,7 +103,7 @@ fn insert_corners(s: Surface, run: &mut Vec<Mark>, cusps: &[usize], d: f64) {
 pub fn walk_runs_and_fills(s: Surface, reference: &Reference, d: f64, grid: &SegmentGrid) -> (Vec<Vec<Mark>>, Vec<Vec<Mark>>, Vec<Vec<Mark>>) {
     let (mut runs, mut before, mut after, mut closing) = (Runs::default(), Runs::default(), Runs::default(), Runs::default());
     let wide = 0.5 * d * 1.02;
-    for piece in &reference.pieces {
+    for (piece, line) in reference.pieces.iter().zip(&reference.polylines) {
         for seed in piece {
             let start = seed_start(seed);
             let end = start.map(|st| walk_distance(s, &st, d, true));
@@ -156,6 +158,7 @@ pub fn walk_runs_and_fills(s: Surface, reference: &Reference, d: f64, grid: &Seg
                 runs.drop_one();
                 continue;
             }
+            let l = clear_of_bends(s, l, st.plane, seed, line, d);
             runs.push(Mark { p: l.p, at: l.at, n: l.n, away: l.dir }, seed.tangent);
         }
         runs.take();
@@ -182,6 +185,54 @@ pub fn walk_runs_and_fills(s: Surface, reference: &Reference, d: f64, grid: &Seg
     let mut closing = closing.done;
     closing.retain(|f| f.len() >= 2);
     (runs, fills, closing)
+}
+
+/// Where the reference bends toward a landing (near its ends, at a concave
+/// turn), a part of it other than the seed is a little nearer: then the
+/// walk goes on by the difference, so the landing is as far from the
+/// reference as from its seed (a parallel curve is the points at a
+/// distance from the curve, not from one point of it). Differences over 1%
+/// of `d` do not reach here: those landings lie in loops and are dropped.
+fn clear_of_bends(s: Surface, l: Landing, plane: Plane, seed: &Seed, line: &[DVec3], d: f64) -> Landing {
+    let own = l.p.distance(seed.mark.p);
+    let mut l = l;
+    let mut segment = seed.segment;
+    for _ in 0..3 {
+        let short = own - nearest_along(line, &mut segment, l.p);
+        if short <= CLEAR * d || !matches!(l.at, Location::Face(_)) {
+            break;
+        }
+        let on = WalkStart { p: l.p, at: l.at, plane, toward: l.dir };
+        match walk_distance(s, &on, short, false) {
+            WalkEnd::Reached(next) if matches!(next.at, Location::Face(_)) => l = Landing { gap: l.gap, ..next },
+            _ => break,
+        }
+    }
+    l
+}
+
+/// A landing nearer the reference than its seed by less than this share of
+/// `d` is left where it is.
+const CLEAR: f64 = 1e-3;
+
+/// The distance from `p` to `line`, its nearest segment found downhill from
+/// `segment` (which moves there).
+fn nearest_along(line: &[DVec3], segment: &mut usize, p: DVec3) -> f64 {
+    if line.len() < 2 {
+        return line.first().map_or(f64::INFINITY, |q| q.distance(p));
+    }
+    let at = |i: usize| segment_distance(line[i], line[i + 1], p);
+    *segment = (*segment).min(line.len() - 2);
+    let mut best = at(*segment);
+    loop {
+        let up = (*segment + 2 < line.len()).then(|| at(*segment + 1));
+        let down = (*segment > 0).then(|| at(*segment - 1));
+        match (up, down) {
+            (Some(u), _) if u < best => (best, *segment) = (u, *segment + 1),
+            (_, Some(d)) if d < best => (best, *segment) = (d, *segment - 1),
+            _ => return best,
+        }
+    }
 }
 
 /// Whether no part of the reference is nearer to `p` than its seed is

@@ -26,6 +26,9 @@ use mft::plan::{point, raster, spiral, Centre, PointParams, RasterParams, Spiral
 fn main() {
     let part = load_file(&shared_mesh("winglet_holes.stl"), &LoadOptions::default()).expect("winglet_holes.stl");
     let runs = 21;
+    // Once per mesh, on the first plan: the smooth surface walks measure on.
+    let t = median_seconds(runs, || mft::mesh::smooth::Smooth::fit(&part.mesh));
+    report("smooth surface of the winglet (once per mesh)", runs, t);
     for edge in 1..=part.boundary.edges.len() {
         let p = RasterParams::new(edge, 29.4);
         let t = median_seconds(runs, || raster(&part, &p).unwrap());
@@ -62,7 +65,10 @@ fn main() {
     // A 1,000,000-triangle panel (1.6 m x 1.0 m, made in memory), after import.
     let panel = mft::mesh::load_bytes(&common::panel_stl(1000, 500), "panel.stl", &LoadOptions::default()).unwrap();
     let p = RasterParams::new(1, 29.4);
+    common::bench("smooth surface of the 1M panel (once per mesh)", 3, || mft::mesh::smooth::Smooth::fit(&panel.mesh));
+    let t = Instant::now();
     let path = raster(&panel, &p).unwrap();
+    println!("{:<48} first  {:>10.3} ms  (fits the smooth surface too)", "raster 1M-triangle panel edge #1", t.elapsed().as_secs_f64() * 1e3);
     common::bench("raster 1M-triangle panel edge #1, step 29.4 mm", 5, || raster(&panel, &p).unwrap());
     println!("  (panel raster: {} passes, {} points)", path.passes.len(), path.points().count());
 }

@@ -100,10 +100,9 @@ fn shared_winglet_every_edge() {
 
 /// Near the tips (|x| > 920) skinny facets sag by up to 1.5 mm and the
 /// section zigzags: the polyline there is up to 27% longer than the
-/// surface. The walk's smoothed panel measure (plan::measure) takes most of
-/// that out, but not the sag of a walk's own end points (a seed or landing
-/// inside a sagging facet): 8–10 points per edge (0.1%) are up to 0.75%
-/// short of the step (notes/plan-decisions.md).
+/// surface. Walks measure on the smooth surface over the facets
+/// (plan::lift, plan::measure) and passes are levelled between their
+/// points (curve/level.rs), so every point keeps its spacing here too.
 #[test]
 fn shared_quarter_ellipsoid_every_edge() {
     check_every_edge("quarter_ellipsoid.stl", 0.005 * S, 1.0);

@@ -98,12 +98,19 @@ impl<'a> Level<'a> {
     /// from the reference interpolated between the two marks': a crossing
     /// along its mesh edge, a point inside a facet across the pass there.
     pub(crate) fn level(&self, s: Surface, marks: &[Mark], dense: &mut Vec<Mark>, max_gap: f64) {
+        // A piece of a resampled run holds a stretch of the marks in order,
+        // from wherever its first mark is (after a split, not the first).
         let mut at_marks = Vec::with_capacity(marks.len());
-        let mut next = marks.iter().peekable();
+        let mut next: Option<usize> = None;
         for (i, m) in dense.iter().enumerate() {
-            if next.peek().is_some_and(|q| q.p == m.p) {
-                next.next();
+            let found = match next {
+                Some(k) => (marks.get(k).is_some_and(|q| q.p == m.p)).then_some(k),
+                None if i < 64 => marks.iter().position(|q| q.p == m.p),
+                None => break,
+            };
+            if let Some(k) = found {
                 at_marks.push(i);
+                next = Some(k + 1);
             }
         }
         let turns = &s.mesh.smooth().turns;

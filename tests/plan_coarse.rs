@@ -55,9 +55,10 @@ fn coarse_cylinder_and_saddle_keep_the_spacing_everywhere() {
 fn coarse_torus_and_ellipsoid_keep_the_spacing_but_at_a_few_points() {
     // A torus patch (R 500, r 180), facets about 78 x 43 mm (sag 1.1 mm),
     // and the shared ellipsoid's shape meshed half as finely (sag 2 mm at
-    // the tips). A few isolated points, where passes cross the torus's
-    // outer row of vertices and near the ellipsoid's tips, are off by up to
-    // 2% (notes/plan-decisions.md).
+    // the tips). A few isolated points are off by up to 2%: on the torus
+    // where the parallel curves focus into cusps on its outer equator
+    // (positive curvature, 560 mm from the edge), on the ellipsoid near
+    // the tips (notes/plan-decisions.md).
     let torus = grid((-0.8, 0.8, 14), (-1.2, 1.2, 10), 0.6, |_, _| true, |u, v| {
         DVec3::new((500.0 + 180.0 * v.cos()) * u.cos(), (500.0 + 180.0 * v.cos()) * u.sin(), 180.0 * v.sin())
     });

@@ -89,15 +89,14 @@ pub fn run(a: KrlArgs) -> Result<(), String> {
         Some(f) => Some(mft::mesh::load_file(f, &a.load.options()?).map_err(|e| e.to_string())?.mesh),
         None => None,
     };
-    println!("{}", write_program(&path, mesh.as_ref(), &a.robot, &a.out)?);
+    let options = robot_options(&a.robot)?;
+    println!("{}", write_program(&path, mesh.as_ref(), &a.robot, options, &a.out)?);
     Ok(())
 }
 
-/// Plans the robot program for `path`, writes its files into `out`, prints
-/// warnings to stderr and returns a one-line summary.
 /// The motion, configuration and KRL options the robot arguments ask for,
 /// checked (so a planner can refuse them before it writes anything).
-pub fn robot_options(a: &RobotArgs) -> Result<(MotionParams, ConfigParams, KrlOptions), String> {
+pub fn robot_options(a: &RobotArgs) -> Result<RobotOptions, String> {
     let d = MotionParams::default();
     let motion = MotionParams {
         standoff: a.standoff.unwrap_or(d.standoff),
@@ -127,7 +126,13 @@ pub fn robot_options(a: &RobotArgs) -> Result<(MotionParams, ConfigParams, KrlOp
     Ok((motion, config, opts))
 }
 
-pub fn write_program(path: &Path, mesh: Option<&Mesh>, a: &RobotArgs, out: &FsPath) -> Result<String, String> {
+/// What [`robot_options`] checks: motion, configuration and KRL options.
+pub type RobotOptions = (MotionParams, ConfigParams, KrlOptions);
+
+/// Plans the robot program for `path` with the checked `options` (and the
+/// cell and output choices of `a`), writes its files into `out`, prints
+/// warnings to stderr and returns a one-line summary.
+pub fn write_program(path: &Path, mesh: Option<&Mesh>, a: &RobotArgs, options: RobotOptions, out: &FsPath) -> Result<String, String> {
     let cell = match &a.cell {
         Some(f) => {
             let t = std::fs::read_to_string(f).map_err(|e| format!("{}: {e}", f.display()))?;
@@ -135,7 +140,7 @@ pub fn write_program(path: &Path, mesh: Option<&Mesh>, a: &RobotArgs, out: &FsPa
         }
         None => Cell::default_cell(),
     };
-    let (motion, config, opts) = robot_options(a)?;
+    let (motion, config, opts) = options;
     let program = plan_program(path, mesh, &cell, &motion, &config).map_err(|e| e.to_string())?;
     let mut files: Vec<(String, String)> = write_krl(&program, &opts).map_err(|e| e.to_string())?.into_iter().map(|f| (f.name, f.text)).collect();
     if a.csv {

@@ -17,17 +17,13 @@ fn load(mesh: &FsPath, load: &LoadArgs) -> Result<Part, String> {
 
 /// Writes the path file, then the robot program when `--krl DIR` asks for one.
 fn finish(part: &Part, path: &Path, output: &OutputArgs, krl: Option<&FsPath>, robot: &RobotArgs) -> Result<(), String> {
-    if krl.is_some() {
-        robot_options(robot)?; // bad robot options: refused before any file is written
-    }
+    // Bad robot options are refused before any file is written.
+    let options = krl.map(|_| robot_options(robot)).transpose()?;
     output.write(path)?;
-    match krl {
-        Some(dir) => {
-            eprintln!("{}", write_program(path, Some(&part.mesh), robot, dir)?);
-            Ok(())
-        }
-        None => Ok(()),
+    if let (Some(dir), Some(options)) = (krl, options) {
+        eprintln!("{}", write_program(path, Some(&part.mesh), robot, options, dir)?);
     }
+    Ok(())
 }
 
 /// A curve at one surface distance from an edge (paper Eqs. 1-9).

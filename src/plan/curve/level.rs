@@ -204,29 +204,12 @@ impl<'a> Level<'a> {
         best
     }
 
-    /// The distance from `p` to the reference line of `foot`, moving the
-    /// foot along the line to the nearest segment within [`LOOK`] segments
-    /// of it, as often as the nearest lies at the edge of that window. (A
+    /// The distance from `p` to the reference line of `foot`, the foot
+    /// moved along it by [`descend_along`] with a window of [`LOOK`]. (A
     /// reference on sagging facets zigzags in depth from segment to
     /// segment, so the distance along it has shallow dips a step apart.)
     fn descend(&self, foot: &mut Foot, p: DVec3) -> f64 {
-        let line = &self.lines[foot.line];
-        if line.len() < 2 {
-            return line[0].distance(p);
-        }
-        let last = line.len() - 2;
-        let at = |i: usize| segment_distance(line[i], line[i + 1], p);
-        let mut best = at(foot.seg);
-        loop {
-            let (lo, hi) = (foot.seg.saturating_sub(LOOK), (foot.seg + LOOK).min(last));
-            let (d, seg) = (lo..=hi).map(|i| (at(i), i)).fold((best, foot.seg), |a, b| if b.0 < a.0 { b } else { a });
-            let moved = seg != foot.seg;
-            (best, foot.seg) = (d, seg);
-            // On only while the nearest is at the window's edge (and nearer).
-            if !moved || (seg != lo && seg != hi) {
-                return best;
-            }
-        }
+        descend_along(&self.lines[foot.line], &mut foot.seg, p, LOOK)
     }
 
     /// The nearest point of the whole reference to `p`: distance and foot.
@@ -257,6 +240,29 @@ impl<'a> Level<'a> {
         }
         let (lo, hi) = (foot.seg.saturating_sub(LOOK), (foot.seg + LOOK).min(line.len() - 2));
         (lo..=hi).map(|i| segment_distance(line[i], line[i + 1], p)).fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// The distance from `p` to `line`, with `seg` moved from where it was to
+/// the nearest segment within `look` segments of it, as often as that
+/// nearest lies at the edge of the window (downhill along the line).
+pub(crate) fn descend_along(line: &[DVec3], seg: &mut usize, p: DVec3, look: usize) -> f64 {
+    if line.len() < 2 {
+        return line.first().map_or(f64::INFINITY, |q| q.distance(p));
+    }
+    let last = line.len() - 2;
+    let at = |i: usize| segment_distance(line[i], line[i + 1], p);
+    *seg = (*seg).min(last);
+    let mut best = at(*seg);
+    loop {
+        let (lo, hi) = (seg.saturating_sub(look), (*seg + look).min(last));
+        let (d, nearest) = (lo..=hi).map(|i| (at(i), i)).fold((best, *seg), |a, b| if b.0 < a.0 { b } else { a });
+        let moved = nearest != *seg;
+        (best, *seg) = (d, nearest);
+        // On only while the nearest is at the window's edge (and nearer).
+        if !moved || (nearest != lo && nearest != hi) {
+            return best;
+        }
     }
 }
 

@@ -6,9 +6,9 @@
 
 use super::RAY;
 use super::grid::SegmentGrid;
+use super::level::descend_along;
 use super::reference::{seed_start, Reference, Seed};
 use crate::geom::{closest_points, Plane};
-use crate::plan::resample::segment_distance;
 use crate::plan::walk::{walk_distance, Landing, WalkEnd, WalkStart};
 use crate::plan::{Location, Mark, Surface, EPS};
 use glam::DVec3;
@@ -198,7 +198,7 @@ fn clear_of_bends(s: Surface, l: Landing, plane: Plane, seed: &Seed, line: &[DVe
     let mut l = l;
     let mut segment = seed.segment;
     for _ in 0..3 {
-        let short = own - nearest_along(line, &mut segment, l.p);
+        let short = own - descend_along(line, &mut segment, l.p, 1);
         if short <= CLEAR * d || !matches!(l.at, Location::Face(_)) {
             break;
         }
@@ -214,26 +214,6 @@ fn clear_of_bends(s: Surface, l: Landing, plane: Plane, seed: &Seed, line: &[DVe
 /// A landing nearer the reference than its seed by less than this share of
 /// `d` is left where it is.
 const CLEAR: f64 = 1e-3;
-
-/// The distance from `p` to `line`, its nearest segment found downhill from
-/// `segment` (which moves there).
-fn nearest_along(line: &[DVec3], segment: &mut usize, p: DVec3) -> f64 {
-    if line.len() < 2 {
-        return line.first().map_or(f64::INFINITY, |q| q.distance(p));
-    }
-    let at = |i: usize| segment_distance(line[i], line[i + 1], p);
-    *segment = (*segment).min(line.len() - 2);
-    let mut best = at(*segment);
-    loop {
-        let up = (*segment + 2 < line.len()).then(|| at(*segment + 1));
-        let down = (*segment > 0).then(|| at(*segment - 1));
-        match (up, down) {
-            (Some(u), _) if u < best => (best, *segment) = (u, *segment + 1),
-            (_, Some(d)) if d < best => (best, *segment) = (d, *segment - 1),
-            _ => return best,
-        }
-    }
-}
 
 /// Whether no part of the reference is nearer to `p` than its seed is
 /// (less 1% of the step): otherwise `p` lies in a loop of the offset.

@@ -197,7 +197,7 @@ pub fn thin(s: Surface, dense: &[Mark], r: &Resample) -> Vec<Mark> {
 
 /// Appends `pieces − 1` points evenly spaced between `a` and `b`: on the
 /// chord when it lies in one triangle (b's), else along the mesh section.
-fn split_chord(s: Surface, a: &Mark, b: &Mark, pieces: usize, out: &mut Vec<Mark>) {
+pub(crate) fn split_chord(s: Surface, a: &Mark, b: &Mark, pieces: usize, out: &mut Vec<Mark>) {
     let Some(fb) = b.face() else { return };
     let [p0, p1, p2] = s.mesh.corners(fb as usize);
     if closest_on_triangle(a.p, p0, p1, p2).distance(a.p) < 1e-9 {

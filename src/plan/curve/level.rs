@@ -16,7 +16,7 @@
 
 use super::ends::root_on_segment;
 use crate::geom::closest_on_triangle;
-use crate::plan::resample::segment_distance;
+use crate::plan::resample::{segment_distance, split_chord};
 use crate::plan::{Mark, Surface};
 use glam::DVec3;
 
@@ -266,8 +266,8 @@ pub(crate) fn descend_along(line: &[DVec3], seg: &mut usize, p: DVec3, look: usi
     }
 }
 
-/// Splits each chord of `dense` longer than `max_gap` whose ends share a
-/// facet evenly, with points on the chord (as thinning would).
+/// Splits each chord of `dense` longer than `max_gap` evenly, as thinning
+/// would ([`split_chord`]).
 fn split_long_chords(s: Surface, dense: &mut Vec<Mark>, max_gap: f64) {
     if !dense.windows(2).any(|w| w[0].p.distance(w[1].p) > max_gap) {
         return;
@@ -276,22 +276,13 @@ fn split_long_chords(s: Surface, dense: &mut Vec<Mark>, max_gap: f64) {
     for (i, m) in dense.iter().enumerate() {
         if let Some(prev) = i.checked_sub(1).map(|j| dense[j]) {
             let gap = prev.p.distance(m.p);
-            if gap > max_gap && on_facet(s, &prev, m) {
-                let pieces = (gap / max_gap).ceil() as usize;
-                out.extend((1..pieces).map(|k| Mark { p: prev.p.lerp(m.p, k as f64 / pieces as f64), ..*m }));
+            if gap > max_gap {
+                split_chord(s, &prev, m, (gap / max_gap).ceil() as usize, &mut out);
             }
         }
         out.push(*m);
     }
     *dense = out;
-}
-
-/// Whether `a` lies on `b`'s facet.
-fn on_facet(s: Surface, a: &Mark, b: &Mark) -> bool {
-    b.face().is_some_and(|f| {
-        let [p0, p1, p2] = s.mesh.corners(f as usize);
-        closest_on_triangle(a.p, p0, p1, p2).distance(a.p) < 1e-9
-    })
 }
 
 /// Where `f` (`f0` at `m`) is zero near `m`, within a few times |f0|:

@@ -23,10 +23,8 @@ fn point_on_a_plate_is_at_d1_d2_0() {
 
 #[test]
 fn point_on_a_cylinder_is_at_both_surface_distances() {
-    let mesh = cylinder(60, 50);
-    let b = boundary(&mesh);
+    let (mesh, b, side) = cylinder_and_minus_60_edge();
     let s = Surface { mesh: &mesh, boundary: &b };
-    let side = edge_where(&mesh, &b, |p| (p.x / p.z).atan() < -59.9f64.to_radians());
     let bottom = edge_where(&mesh, &b, |p| p.y < 1e-9);
     let q = point_at(s, &side, 300.0, &bottom, 420.0).unwrap();
     let along = 400.0 * (q.p.x.atan2(q.p.z) + std::f64::consts::FRAC_PI_3);

@@ -10,10 +10,8 @@ const S: f64 = 29.4;
 
 #[test]
 fn raster_on_a_cylinder_puts_pass_k_at_f_plus_k_s_from_the_edge() {
-    let mesh = cylinder(60, 50);
-    let b = boundary(&mesh);
+    let (mesh, b, edge) = cylinder_and_minus_60_edge();
     let s = Surface { mesh: &mesh, boundary: &b };
-    let edge = edge_where(&mesh, &b, |p| (p.x / p.z).atan() < -59.9f64.to_radians());
     let r = raster_passes(s, &edge, &RasterParams::new(1, S)).unwrap();
     let arc = 400.0 * 120f64.to_radians();
     let closing = r.kinds.last() == Some(&PassKind::Closing);
@@ -115,10 +113,8 @@ fn raster_on_a_sphere_keeps_its_spacing_and_covers_the_patch() {
 
 #[test]
 fn raster_progress_is_told_after_each_pass_in_order_and_below_one() {
-    let mesh = cylinder(60, 50);
-    let b = boundary(&mesh);
+    let (mesh, b, edge) = cylinder_and_minus_60_edge();
     let s = Surface { mesh: &mesh, boundary: &b };
-    let edge = edge_where(&mesh, &b, |p| (p.x / p.z).atan() < -59.9f64.to_radians());
     let mut told: Vec<(f64, String)> = Vec::new();
     let r = raster_passes_with_progress(s, &edge, &RasterParams::new(1, S), &mut |f, stage| told.push((f, stage.to_string()))).unwrap();
     let regular = r.kinds.iter().filter(|k| **k == PassKind::Regular).count();

@@ -23,10 +23,8 @@ fn start_on_edge(mesh: &Mesh, h: u32) -> WalkStart {
 
 #[test]
 fn walk_on_a_cylinder_lands_at_the_surface_distance_from_the_edge() {
-    let mesh = cylinder(60, 50);
-    let b = boundary(&mesh);
+    let (mesh, b, edge) = cylinder_and_minus_60_edge();
     let s = Surface { mesh: &mesh, boundary: &b };
-    let edge = edge_where(&mesh, &b, |p| (p.x / p.z).atan() < -59.9f64.to_radians());
     assert_eq!(edge.len(), 50);
     for &h in &edge {
         for d in [14.7, 100.0, 300.0] {

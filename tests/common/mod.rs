@@ -89,6 +89,14 @@ pub fn cylinder(nu: usize, nv: usize) -> Mesh {
     grid((-a, a, nu), (0.0, 1000.0, nv), 0.6, |_, _| true, |t, y| DVec3::new(400.0 * t.sin(), y, 400.0 * t.cos()))
 }
 
+/// [`cylinder`]`(60, 50)`, its boundary and the half-edges of its edge at θ = −60°.
+pub fn cylinder_and_minus_60_edge() -> (Mesh, Boundary, Vec<u32>) {
+    let mesh = cylinder(60, 50);
+    let b = boundary(&mesh);
+    let edge = edge_where(&mesh, &b, |p| (p.x / p.z).atan() < -59.9f64.to_radians());
+    (mesh, b, edge)
+}
+
 /// Sphere r = 600 patch: gnomonic square |x/z|, |y/z| <= tan 35°, bounded by
 /// four great-circle arcs.
 pub fn sphere(n: usize) -> Mesh {

@@ -7,7 +7,7 @@ import assert from "node:assert/strict";
 import { existsSync } from "node:fs";
 import { writeFile } from "node:fs/promises";
 import { join } from "node:path";
-import { launch, serve, openPage, waitStatus, pageXY, results } from "./harness.mjs";
+import { launch, serve, openPage, waitStatus, pageXY, plannerOnPage, results } from "./harness.mjs";
 
 const N = 708; // grid cells a side: 2 * 708² = 1,002,528 triangles
 const file = join(results, "wave_1m.stl");
@@ -49,17 +49,7 @@ before(async () => {
   ({ page, errors } = await openPage(context, server.url));
   await waitStatus(page, /Loaded winglet_holes\.stl|Restored/);
   // MFT_RENDER=page: the same measure with the view drawn on the page (the fallback without OffscreenCanvas).
-  if (process.env.MFT_RENDER === "page") {
-    await page.evaluate(() => {
-      document.querySelector("mft-planner").remove();
-      const el = document.createElement("mft-planner");
-      el.setAttribute("render", "page");
-      el.setAttribute("sample", "samples/winglet_holes.stl");
-      el.style.cssText = "display: block; height: 100vh";
-      document.body.append(el);
-    });
-    await waitStatus(page, /Loaded winglet_holes\.stl/);
-  }
+  if (process.env.MFT_RENDER === "page") await plannerOnPage(page);
   if (process.env.MFT_DISPLAY_TRIANGLES) await page.evaluate((n) => (document.querySelector("mft-planner").client.displayTriangles = n), Number(process.env.MFT_DISPLAY_TRIANGLES));
 });
 

@@ -117,6 +117,21 @@ export async function pageXY(page, p) {
   }, p);
 }
 
+/** Replaces the page's planner by one drawing its view on the page (the
+ *  fallback without a render worker), with the sample winglet, and waits
+ *  until it has loaded. */
+export async function plannerOnPage(page) {
+  await page.evaluate(() => {
+    document.querySelector("mft-planner").remove();
+    const el = document.createElement("mft-planner");
+    el.setAttribute("render", "page");
+    el.setAttribute("sample", "samples/winglet_holes.stl");
+    el.style.cssText = "display: block; height: 100vh";
+    document.body.append(el);
+  });
+  await waitStatus(page, /Loaded winglet_holes\.stl/);
+}
+
 /** Clicks the middle of edge `id` in the planner's view and waits until it is the reference. */
 export async function clickEdge(page, id) {
   const mid = await page.evaluate((i) => {

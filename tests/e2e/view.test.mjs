@@ -3,7 +3,7 @@
 // forwarded events, picking, passes drawn, no display buffers on the page.
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
-import { launch, serve, openPage, waitStatus, canvasPixels, pageXY, clickEdge } from "./harness.mjs";
+import { launch, serve, openPage, waitStatus, canvasPixels, pageXY, clickEdge, plannerOnPage } from "./harness.mjs";
 
 let browser, server, page, errors;
 
@@ -89,16 +89,7 @@ test("wheel zooms and a right-drag pans the view through the worker", async () =
 });
 
 test("without a render worker the same view draws on the page: pick, plan, pixels", async () => {
-  await page.evaluate(() => {
-    document.querySelector("mft-planner").remove();
-    const el = document.createElement("mft-planner");
-    el.setAttribute("render", "page");
-    el.setAttribute("sample", "samples/winglet_holes.stl");
-    el.style.height = "100vh";
-    el.style.display = "block";
-    document.body.append(el);
-  });
-  await waitStatus(page, /Loaded winglet_holes\.stl/);
+  await plannerOnPage(page);
   const info = await page.evaluate(() => document.querySelector("mft-planner").viewer.info());
   assert.equal(info.thread, "page");
   await clickEdge(page, 2);

@@ -23,18 +23,8 @@ type OnEdge = fn(DVec3) -> bool;
 fn main() {
     let cases: [(&str, &str, OnEdge, Option<DVec3>); 8] = [
         ("cylinder_patch.stl", "edge θ = −60°", |p| p.x < -346.0, None),
-        (
-            "quarter_ellipsoid.stl",
-            "z = 0 arc, best-fit across",
-            |p| p.z.abs() < 1e-3,
-            None,
-        ),
-        (
-            "quarter_ellipsoid.stl",
-            "z = 0 arc, planes z = c",
-            |p| p.z.abs() < 1e-3,
-            Some(DVec3::Z),
-        ),
+        ("quarter_ellipsoid.stl", "z = 0 arc, best-fit across", |p| p.z.abs() < 1e-3, None),
+        ("quarter_ellipsoid.stl", "z = 0 arc, planes z = c", |p| p.z.abs() < 1e-3, Some(DVec3::Z)),
         ("sphere_patch.stl", "edge x/z = −tan 35°", |p| p.x / p.z < -0.6995, None),
         ("plate_holes.stl", "edge x = 0", |p| p.x.abs() < 1e-3, None),
         ("winglet_holes.stl", "edge x = 0", |p| p.x.abs() < 1e-3, None),
@@ -47,22 +37,15 @@ fn main() {
         let part = meshes::load(name);
         let mesh = &part.mesh;
         let reference = meshes::reference(&part, on_edge);
-        let params = SlicerParams {
-            step: STEP,
-            first: None,
-            direction,
-        };
+        let params = SlicerParams { step: STEP, first: None, direction };
         let normal = direction.unwrap_or_else(|| across_direction(mesh, &reference).expect("reference"));
         let passes = slice_raster(mesh, &reference, &params).expect("slicer");
         let slice_s = median_seconds(5, || slice_raster(mesh, &reference, &params));
         let stats = spacing_errors(&passes, STEP);
         let cov = coverage(mesh, &passes, STEP / 2.0);
-        let metric_s = median_seconds(3, || {
-            (spacing_errors(&passes, STEP), coverage(mesh, &passes, STEP / 2.0))
-        });
-        let worst = stats.worst.map_or("-".into(), |w| {
-            format!("({:.0}, {:.0}, {:.0})", w.point.x, w.point.y, w.point.z)
-        });
+        let metric_s = median_seconds(3, || (spacing_errors(&passes, STEP), coverage(mesh, &passes, STEP / 2.0)));
+        let worst =
+            stats.worst.map_or("-".into(), |w| format!("({:.0}, {:.0}, {:.0})", w.point.x, w.point.y, w.point.z));
         println!(
             "| {name} | {label} | ({:.3}, {:.3}, {:.3}) | {} | {} | {:.2} | {:.2} | {worst} | {:.1} % | {:.2} | {:.1} |",
             normal.x, normal.y, normal.z, passes.len(), stats.count, stats.max_abs_error, stats.mean_abs_error,
@@ -78,19 +61,33 @@ fn main() {
 /// The MFT raster from every edge of the same meshes, measured the same
 /// way (regular passes against the regular pass before; coverage by every pass).
 fn mft_beside() {
-    println!("| mesh | edge | MFT passes | spacing samples | max |error| (mm) | within 0.5 % of S | coverage r = S/2 |");
+    println!(
+        "| mesh | edge | MFT passes | spacing samples | max |error| (mm) | within 0.5 % of S | coverage r = S/2 |"
+    );
     println!("|---|---:|---:|---:|---:|---:|---:|");
-    for name in ["cylinder_patch.stl", "quarter_ellipsoid.stl", "sphere_patch.stl", "plate_holes.stl", "winglet_holes.stl", "winglet_scan.stl"] {
+    for name in [
+        "cylinder_patch.stl",
+        "quarter_ellipsoid.stl",
+        "sphere_patch.stl",
+        "plate_holes.stl",
+        "winglet_holes.stl",
+        "winglet_scan.stl",
+    ] {
         let part = meshes::load(name);
         for edge in 1..=part.boundary.edges.len() {
             let path = raster(&part, &RasterParams::new(edge, STEP)).expect("raster");
             let samples = spacing_samples(&path.passes, STEP);
             let stats = spacing_stats(&samples);
-            let within = samples.iter().filter(|s| s.error.abs() <= 0.005 * STEP).count() as f64 / samples.len().max(1) as f64;
+            let within =
+                samples.iter().filter(|s| s.error.abs() <= 0.005 * STEP).count() as f64 / samples.len().max(1) as f64;
             let cov = coverage(&part.mesh, &path.passes, STEP / 2.0);
             println!(
                 "| {name} | #{edge} | {} | {} | {:.2} | {:.1} % | {:.1} % |",
-                path.passes.len(), stats.count, stats.max_abs_error, 100.0 * within, 100.0 * cov
+                path.passes.len(),
+                stats.count,
+                stats.max_abs_error,
+                100.0 * within,
+                100.0 * cov
             );
         }
     }
@@ -118,9 +115,8 @@ fn index_speed(mesh: &Mesh) {
         })
         .collect();
     let pad = DVec3::splat(50.0);
-    let anywhere: Vec<DVec3> = (0..100_000)
-        .map(|_| lo - pad + (hi - lo + 2.0 * pad) * DVec3::new(rnd(), rnd(), rnd()))
-        .collect();
+    let anywhere: Vec<DVec3> =
+        (0..100_000).map(|_| lo - pad + (hi - lo + 2.0 * pad) * DVec3::new(rnd(), rnd(), rnd())).collect();
     let build = median_seconds(5, || MeshIndex::new(mesh));
     report("MeshIndex::new winglet_holes (9211 tri)", 5, build);
     let index = MeshIndex::new(mesh);

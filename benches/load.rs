@@ -12,5 +12,7 @@ fn main() {
     let part = load_bytes(&stl, "panel.stl", &options).expect("the panel loads");
     assert_eq!(part.mesh.face_count(), 1_000_000);
     assert_eq!(part.boundary.edges.len(), 4);
-    common::bench("load 1M-triangle binary STL (import+topology)", 7, || load_bytes(&stl, "panel.stl", &options).unwrap());
+    common::bench("load 1M-triangle binary STL (import+topology)", 7, || {
+        load_bytes(&stl, "panel.stl", &options).unwrap()
+    });
 }

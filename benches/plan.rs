@@ -46,7 +46,8 @@ fn main() {
     // The middle hole: the one whose barycentre is nearest the part's centre.
     let (lo, hi) = part.mesh.bounding_box();
     let mid = 0.5 * (lo + hi);
-    let holes: Vec<usize> = (0..part.boundary.loops.len()).filter(|&l| part.boundary.loops[l].kind == LoopKind::Hole).collect();
+    let holes: Vec<usize> =
+        (0..part.boundary.loops.len()).filter(|&l| part.boundary.loops[l].kind == LoopKind::Hole).collect();
     let middle = (0..holes.len())
         .min_by(|&a, &b| {
             let c = |i: usize| part.boundary.loops[holes[i]].barycentre(&part.mesh).distance(mid);
@@ -68,7 +69,11 @@ fn main() {
     common::bench("smooth surface of the 1M panel (once per mesh)", 3, || mft::mesh::smooth::Smooth::fit(&panel.mesh));
     let t = Instant::now();
     let path = raster(&panel, &p).unwrap();
-    println!("{:<48} first  {:>10.3} ms  (fits the smooth surface too)", "raster 1M-triangle panel edge #1", t.elapsed().as_secs_f64() * 1e3);
+    println!(
+        "{:<48} first  {:>10.3} ms  (fits the smooth surface too)",
+        "raster 1M-triangle panel edge #1",
+        t.elapsed().as_secs_f64() * 1e3
+    );
     common::bench("raster 1M-triangle panel edge #1, step 29.4 mm", 5, || raster(&panel, &p).unwrap());
     println!("  (panel raster: {} passes, {} points)", path.passes.len(), path.points().count());
 }

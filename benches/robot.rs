@@ -47,7 +47,13 @@ fn winglet_raster() -> Path {
             passes.push(Pass { kind: None, index: passes.len(), segments });
         }
     }
-    Path { kind: PathKind::Raster, mesh: MeshRef { name: "winglet_holes.stl".into(), triangles: n }, params: serde_json::json!({}), passes, toolpath: None }
+    Path {
+        kind: PathKind::Raster,
+        mesh: MeshRef { name: "winglet_holes.stl".into(), triangles: n },
+        params: serde_json::json!({}),
+        passes,
+        toolpath: None,
+    }
 }
 
 fn main() {
@@ -58,14 +64,20 @@ fn main() {
             robot.opw.forward(&[20.0 * t, -60.0 + 30.0 * t, 80.0, 10.0, 40.0 + 20.0 * t, 5.0])
         })
         .collect();
-    let s = common::median_seconds(21, || poses.iter().map(|p| robot.opw.inverse(p)).filter(|s| s[2].is_some()).count());
+    let s =
+        common::median_seconds(21, || poses.iter().map(|p| robot.opw.inverse(p)).filter(|s| s[2].is_some()).count());
     common::report("opw inverse, 1000 poses x 8 solutions", 21, s);
 
     let path = winglet_raster();
     let cell = Cell::default_cell();
     let (m, c) = (MotionParams::default(), ConfigParams::default());
     let program = plan_program(&path, None, &cell, &m, &c).expect("default cell reaches the winglet");
-    println!("winglet raster: {} passes, {} poses, cycle time {:.1} s", path.passes.len(), program.poses.len(), program.cycle_time);
+    println!(
+        "winglet raster: {} passes, {} poses, cycle time {:.1} s",
+        path.passes.len(),
+        program.poses.len(),
+        program.cycle_time
+    );
     let s = common::median_seconds(7, || plan_program(&path, None, &cell, &m, &c).unwrap().poses.len());
     common::report("plan_program winglet (link, time, IK, S choice)", 7, s);
     let s = common::median_seconds(7, || write_krl(&program, &KrlOptions::default()).unwrap().len());

@@ -36,16 +36,8 @@ fn main() {
             DVec3::new(m.x, m.y, exact_z(m.x, m.y))
         })
         .collect();
-    let basis = if monomial {
-        "raw monomials x^i y^j (mm), QR"
-    } else {
-        "Legendre products on [-1,1]², QR"
-    };
-    println!(
-        "quarter_ellipsoid.stl: {} vertices, {} triangles; z = f(x, y); {basis}",
-        points.len(),
-        mesh.face_count()
-    );
+    let basis = if monomial { "raw monomials x^i y^j (mm), QR" } else { "Legendre products on [-1,1]², QR" };
+    println!("quarter_ellipsoid.stl: {} vertices, {} triangles; z = f(x, y); {basis}", points.len(), mesh.face_count());
     println!("| order | terms | max error (mm) | RMS (mm) | R² | max error at centroids vs exact (mm) | cond. est. | time (ms) |");
     println!("|---:|---:|---:|---:|---:|---:|---:|---:|");
     for order in 1..=max_order {
@@ -61,11 +53,7 @@ fn main() {
             times.push(start.elapsed().as_secs_f64());
         }
         times.sort_by(f64::total_cmp);
-        println!(
-            "| {order} | {} | {row} | {:.1} |",
-            term_count(order),
-            times[times.len() / 2] * 1e3
-        );
+        println!("| {order} | {} | {row} | {:.1} |", term_count(order), times[times.len() / 2] * 1e3);
     }
 }
 
@@ -85,13 +73,9 @@ fn legendre_row(points: &[DVec3], centroids: &[DVec3], order: usize) -> String {
 
 /// Least squares on raw powers by Householder QR, as a naive fitter would.
 fn monomial_row(points: &[DVec3], centroids: &[DVec3], order: usize) -> String {
-    let terms: Vec<(i32, i32)> = (0..=order as i32)
-        .flat_map(|d| (0..=d).rev().map(move |i| (i, d - i)))
-        .collect();
+    let terms: Vec<(i32, i32)> = (0..=order as i32).flat_map(|d| (0..=d).rev().map(move |i| (i, d - i))).collect();
     let design = |ps: &[DVec3]| {
-        DMatrix::from_fn(ps.len(), terms.len(), |r, c| {
-            ps[r].x.powi(terms[c].0) * ps[r].y.powi(terms[c].1)
-        })
+        DMatrix::from_fn(ps.len(), terms.len(), |r, c| ps[r].x.powi(terms[c].0) * ps[r].y.powi(terms[c].1))
     };
     let a = design(points);
     let b = DVector::from_iterator(points.len(), points.iter().map(|p| p.z));

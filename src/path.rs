@@ -195,12 +195,7 @@ impl Path {
         if j.version != 1 {
             return Err(PathFileError::Version(j.version));
         }
-        let passes = j
-            .passes
-            .into_iter()
-            .enumerate()
-            .map(|(i, p)| pass_from_json(i, p))
-            .collect::<Result<_, _>>()?;
+        let passes = j.passes.into_iter().enumerate().map(|(i, p)| pass_from_json(i, p)).collect::<Result<_, _>>()?;
         Ok(Path { kind: j.kind, mesh: j.mesh, params: j.params, passes, toolpath: j.toolpath })
     }
 

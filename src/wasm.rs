@@ -127,8 +127,8 @@ impl Planner {
     /// JSON text (`mft-path` version 1).
     pub fn plan(&mut self, kind: &str, params: JsValue, progress: Option<Function>) -> Result<String, JsError> {
         let part = self.part.as_ref().ok_or_else(|| JsError::new("no mesh loaded: load a mesh before planning"))?;
-        let params: serde_json::Value = serde_wasm_bindgen::from_value(params)
-            .map_err(|e| JsError::new(&format!("{kind} parameters: {e}")))?;
+        let params: serde_json::Value =
+            serde_wasm_bindgen::from_value(params).map_err(|e| JsError::new(&format!("{kind} parameters: {e}")))?;
         let report = |fraction: f64, stage: &str| {
             if let Some(f) = &progress {
                 let _ = f.call2(&JsValue::NULL, &JsValue::from_f64(fraction), &JsValue::from_str(stage));
@@ -342,12 +342,12 @@ mod pick {
 /// from the library, its entry in `PRESENT` was false and calling it threw
 /// "... is not available in this build".)
 mod kernels {
-    use crate::mesh::Part;
-    use crate::path::Path;
     use crate::export::csv::write_csv;
     use crate::export::krl::{validate_name, write_krl, KrlOptions};
     use crate::mesh::Mesh;
+    use crate::mesh::Part;
     use crate::motion::MotionParams;
+    use crate::path::Path;
     use crate::plan;
     use crate::robot::cell::Cell;
     use crate::robot::config::ConfigParams;
@@ -365,18 +365,15 @@ mod kernels {
     /// Runs the planner of `kind`. A raster tells `progress` after each
     /// pass; the single-curve planners (curve, point, spiral) are told only
     /// where they start and end.
-    pub fn plan(
-        part: &Part,
-        kind: &str,
-        v: serde_json::Value,
-        progress: &dyn Fn(f64, &str),
-    ) -> Result<Path, String> {
+    pub fn plan(part: &Part, kind: &str, v: serde_json::Value, progress: &dyn Fn(f64, &str)) -> Result<Path, String> {
         let planned = match kind {
             "raster" => plan::raster_with_progress(part, &params(kind, v)?, &mut |f, stage| progress(f, stage)),
             "curve" => plan::curve(part, &params(kind, v)?),
             "point" => plan::point(part, &params(kind, v)?),
             "spiral" => plan::spiral(part, &params(kind, v)?),
-            other => return Err(format!("path kind: unknown kind {other:?} (expected raster, curve, point or spiral)")),
+            other => {
+                return Err(format!("path kind: unknown kind {other:?} (expected raster, curve, point or spiral)"))
+            }
         };
         planned.map_err(|e| e.to_string())
     }
@@ -416,12 +413,21 @@ mod kernels {
             None => Cell::default_cell(),
         };
         let program = plan_program(path, mesh, &cell, &req.motion, &req.config).map_err(|e| e.to_string())?;
-        let files = write_krl(&program, &req.krl).map_err(|e| e.to_string())?.into_iter().map(|f| (f.name, f.text)).collect();
+        let files =
+            write_krl(&program, &req.krl).map_err(|e| e.to_string())?.into_iter().map(|f| (f.name, f.text)).collect();
         let linked = Path { toolpath: Some(program.toolpath()), ..path.clone() };
-        let mut warnings: Vec<String> =
-            program.jumps.iter().map(|j| format!("A{} steps {:.1}° into pose {}", j.axis + 1, j.step, j.index)).collect();
+        let mut warnings: Vec<String> = program
+            .jumps
+            .iter()
+            .map(|j| format!("A{} steps {:.1}° into pose {}", j.axis + 1, j.step, j.index))
+            .collect();
         warnings.extend(program.axis_overspeed.iter().map(|j| {
-            format!("A{} would need {:.0}°/s into pose {} (the controller will slow down there)", j.axis + 1, j.step, j.index)
+            format!(
+                "A{} would need {:.0}°/s into pose {} (the controller will slow down there)",
+                j.axis + 1,
+                j.step,
+                j.index
+            )
         }));
         Ok(Krl {
             name: req.krl.name.clone(),

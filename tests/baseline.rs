@@ -14,11 +14,7 @@ use mft::path::Pass;
 use mft::plan::metrics::{coverage, spacing_errors, spacing_samples, MeshIndex};
 
 fn all_points(passes: &[Pass]) -> impl Iterator<Item = DVec3> + '_ {
-    passes
-        .iter()
-        .flat_map(|p| &p.segments)
-        .flat_map(|s| &s.points)
-        .map(|q| q.p)
+    passes.iter().flat_map(|p| &p.segments).flat_map(|s| &s.points).map(|q| q.p)
 }
 
 const STEP: f64 = 29.4;
@@ -26,34 +22,19 @@ const STEP: f64 = 29.4;
 #[test]
 fn slicer_passes_lie_on_the_mesh() {
     for (name, on_edge) in [
-        (
-            "cylinder_patch.stl",
-            Box::new(|p: DVec3| p.x < -346.0) as Box<dyn Fn(DVec3) -> bool>,
-        ),
+        ("cylinder_patch.stl", Box::new(|p: DVec3| p.x < -346.0) as Box<dyn Fn(DVec3) -> bool>),
         ("quarter_ellipsoid.stl", Box::new(|p: DVec3| p.z.abs() < 1e-3)),
         ("winglet_holes.stl", Box::new(|p: DVec3| p.x.abs() < 1e-3)),
     ] {
         let part = load(name);
         let reference = reference(&part, on_edge);
         let mesh = &part.mesh;
-        let passes = slice_raster(
-            mesh,
-            &reference,
-            &SlicerParams {
-                step: STEP,
-                first: None,
-                direction: None,
-            },
-        )
-        .unwrap();
+        let passes =
+            slice_raster(mesh, &reference, &SlicerParams { step: STEP, first: None, direction: None }).unwrap();
         assert!(passes.len() > 5, "{name}: {} passes", passes.len());
         let index = MeshIndex::new(mesh);
         for p in all_points(&passes) {
-            assert!(
-                index.distance(p) < 1e-6,
-                "{name}: {p} is {} off the mesh",
-                index.distance(p)
-            );
+            assert!(index.distance(p) < 1e-6, "{name}: {p} is {} off the mesh", index.distance(p));
         }
         // Each point's triangle holds it.
         for q in passes.iter().flat_map(|p| &p.segments).flat_map(|s| &s.points) {
@@ -107,16 +88,7 @@ fn slicer_on_a_plane_has_exact_spacing_and_full_coverage() {
     let reference = [o, o + u * w];
     let across = across_direction(mesh, &reference).unwrap();
     assert!(across.distance(v) < 1e-9, "across {across} v {v}");
-    let passes = slice_raster(
-        mesh,
-        &reference,
-        &SlicerParams {
-            step: STEP,
-            first: None,
-            direction: None,
-        },
-    )
-    .unwrap();
+    let passes = slice_raster(mesh, &reference, &SlicerParams { step: STEP, first: None, direction: None }).unwrap();
     assert_eq!(passes.len(), 10);
     let stats = spacing_errors(&passes, STEP);
     assert!(stats.count > 9 * 20, "only {} spacing samples", stats.count);
@@ -136,11 +108,7 @@ fn slicer_spacing_on_the_cylinder_follows_the_exact_geometry() {
     let reference = reference(&part, |p| p.x < -346.0);
     let across = across_direction(mesh, &reference).unwrap();
     assert!(across.angle_between(DVec3::X) < 1e-2, "across {across}");
-    let params = SlicerParams {
-        step: STEP,
-        first: None,
-        direction: Some(DVec3::X),
-    };
+    let params = SlicerParams { step: STEP, first: None, direction: Some(DVec3::X) };
     let passes = slice_raster(mesh, &reference, &params).unwrap();
     let theta = |pass: &Pass| (pass.segments[0].points[0].p.x / r).asin();
     let samples = spacing_samples(&passes, STEP);
@@ -150,12 +118,7 @@ fn slicer_spacing_on_the_cylinder_follows_the_exact_geometry() {
         let dtheta = theta(&passes[s.pass]) - theta(&passes[s.pass - 1]);
         let chord = 2.0 * r * (dtheta / 2.0).sin();
         let arc = r * dtheta;
-        assert!(
-            (s.distance - chord).abs() < sag,
-            "pass {}: measured {} exact {chord}",
-            s.pass,
-            s.distance
-        );
+        assert!((s.distance - chord).abs() < sag, "pass {}: measured {} exact {chord}", s.pass, s.distance);
         assert!(arc >= chord && arc - chord < 0.1);
         worst_exact = worst_exact.max((arc - STEP).abs());
     }
@@ -183,11 +146,7 @@ fn slicer_splits_passes_at_holes_and_keeps_planar_spacing() {
     // have two segments, in travel order, and the spacing stays exact.
     let part = load("plate_holes.stl");
     let reference = reference(&part, |p| p.x.abs() < 1e-3);
-    let params = SlicerParams {
-        step: STEP,
-        first: None,
-        direction: None,
-    };
+    let params = SlicerParams { step: STEP, first: None, direction: None };
     let passes = slice_raster(&part.mesh, &reference, &params).unwrap();
     let split: Vec<&Pass> = passes.iter().filter(|p| p.segments.len() > 1).collect();
     assert!(!split.is_empty(), "no pass crosses a hole");
@@ -201,9 +160,5 @@ fn slicer_splits_passes_at_holes_and_keeps_planar_spacing() {
     }
     let stats = spacing_errors(&passes, STEP);
     assert!(stats.count > 500);
-    assert!(
-        stats.max_abs_error < 1e-3,
-        "planar spacing error {}",
-        stats.max_abs_error
-    );
+    assert!(stats.max_abs_error < 1e-3, "planar spacing error {}", stats.max_abs_error);
 }

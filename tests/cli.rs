@@ -102,8 +102,28 @@ fn planners_write_path_files_and_refuse_bad_requests_without_leaving_files() {
     let out = |name: &str| dir.join(name).to_string_lossy().into_owned();
     let good: Vec<(&str, Vec<String>)> = vec![
         ("raster", vec!["raster".into(), mesh.clone(), "--edge".into(), "1".into(), "--step".into(), "29.4".into()]),
-        ("curve", vec!["curve".into(), mesh.clone(), "--edge-near".into(), "0,500,0".into(), "--distance".into(), "100".into()]),
-        ("point", vec!["point".into(), mesh.clone(), "--from".into(), "3:800".into(), "--from".into(), "near:0,500,0:200".into()]),
+        (
+            "curve",
+            vec![
+                "curve".into(),
+                mesh.clone(),
+                "--edge-near".into(),
+                "0,500,0".into(),
+                "--distance".into(),
+                "100".into(),
+            ],
+        ),
+        (
+            "point",
+            vec![
+                "point".into(),
+                mesh.clone(),
+                "--from".into(),
+                "3:800".into(),
+                "--from".into(),
+                "near:0,500,0:200".into(),
+            ],
+        ),
         ("spiral", vec!["spiral".into(), mesh.clone(), "--hole".into(), "2".into(), "--pitch".into(), "100".into()]),
     ];
     for (kind, mut args) in good {
@@ -143,7 +163,20 @@ fn krl_from_the_planner_matches_krl_from_the_path_file() {
     std::fs::create_dir_all(&dir).unwrap();
     let d = |name: &str| dir.join(name).to_string_lossy().into_owned();
     let mesh = shared("plate_holes.stl");
-    let o = mft(&["raster", &mesh, "--edge", "1", "--step", "50", "-o", &d("r.json"), "--krl", &d("direct"), "--speed", "300"]);
+    let o = mft(&[
+        "raster",
+        &mesh,
+        "--edge",
+        "1",
+        "--step",
+        "50",
+        "-o",
+        &d("r.json"),
+        "--krl",
+        &d("direct"),
+        "--speed",
+        "300",
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let o = mft(&["krl", &d("r.json"), "--mesh", &mesh, "-o", &d("via-file"), "--speed", "300"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

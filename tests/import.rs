@@ -77,11 +77,7 @@ fn shared_stl_meshes_read_with_the_documented_triangle_counts() {
     ] {
         let mesh = read_file(&shared(name)).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(mesh.triangles.len(), triangles, "{name}");
-        assert_eq!(
-            mesh.positions.len(),
-            3 * triangles,
-            "{name}: STL gives 3 fresh vertices per facet"
-        );
+        assert_eq!(mesh.positions.len(), 3 * triangles, "{name}: STL gives 3 fresh vertices per facet");
         assert!(mesh
             .triangles
             .iter()
@@ -105,10 +101,7 @@ fn cylinder_patch_vertices_lie_on_its_cylinder() {
 /// elements are `vertex` (fixed-size scalars) then `face` with only a
 /// `list uchar int|uint vertex_indices`, decoded here independently of the importer.
 fn ply_counts(bytes: &[u8]) -> (usize, usize) {
-    let end = bytes
-        .windows(11)
-        .position(|w| w == b"end_header\n")
-        .unwrap();
+    let end = bytes.windows(11).position(|w| w == b"end_header\n").unwrap();
     let header = std::str::from_utf8(&bytes[..end]).unwrap();
     assert!(header.contains("format binary_little_endian 1.0\n"));
     let (mut vertices, mut faces, mut vertex_size, mut in_vertex) = (0, 0, 0, false);
@@ -150,11 +143,7 @@ fn every_real_ply_reads_with_its_header_counts_and_a_size_in_metres() {
         .filter(|p| p.extension().is_some_and(|e| e == "ply"))
         .collect();
     files.sort();
-    assert!(
-        files.len() >= 14,
-        "expected the real scans in {}",
-        dir.display()
-    );
+    assert!(files.len() >= 14, "expected the real scans in {}", dir.display());
     for path in files {
         let (vertices, triangles) = ply_counts(&std::fs::read(&path).unwrap());
         let mesh = read_file(&path).unwrap_or_else(|e| panic!("{e}"));
@@ -163,10 +152,7 @@ fn every_real_ply_reads_with_its_header_counts_and_a_size_in_metres() {
         assert_eq!(mesh.triangles.len(), triangles, "{name}");
         let (lo, hi) = mft::mesh::bounding_box(mesh.positions.iter().copied());
         let size = (hi - lo).max_element();
-        assert!(
-            (0.01..20.0).contains(&size),
-            "{name}: {size} m across is not a part in metres"
-        );
+        assert!((0.01..20.0).contains(&size), "{name}: {size} m across is not a part in metres");
     }
 }
 
@@ -183,25 +169,14 @@ fn tiny_mesh() -> RawMesh {
     let positions = (0..6)
         .map(|k| {
             let t = k as f32 * 1.1;
-            DVec3::new(
-                (t.cos() * 3.7) as f64,
-                (t.sin() * 2.3) as f64,
-                ((k as f32) * -0.3) as f64,
-            )
+            DVec3::new((t.cos() * 3.7) as f64, (t.sin() * 2.3) as f64, ((k as f32) * -0.3) as f64)
         })
         .collect();
-    RawMesh {
-        positions,
-        triangles: vec![[0, 1, 2], [0, 2, 3], [0, 3, 4], [5, 4, 3]],
-    }
+    RawMesh { positions, triangles: vec![[0, 1, 2], [0, 2, 3], [0, 3, 4], [5, 4, 3]] }
 }
 
 fn corners(mesh: &RawMesh) -> Vec<DVec3> {
-    mesh.triangles
-        .iter()
-        .flatten()
-        .map(|&i| mesh.positions[i as usize])
-        .collect()
+    mesh.triangles.iter().flatten().map(|&i| mesh.positions[i as usize]).collect()
 }
 
 fn write_binary_stl(mesh: &RawMesh, header: &str) -> Vec<u8> {
@@ -245,11 +220,7 @@ fn write_ply(mesh: &RawMesh, encoding: &str) -> Vec<u8> {
     let big = encoding == "binary_big_endian";
     macro_rules! put {
         ($v:expr) => {
-            bytes.extend(if big {
-                $v.to_be_bytes()
-            } else {
-                $v.to_le_bytes()
-            })
+            bytes.extend(if big { $v.to_be_bytes() } else { $v.to_le_bytes() })
         };
     }
     for p in &mesh.positions {
@@ -291,17 +262,10 @@ fn write_obj(mesh: &RawMesh) -> Vec<u8> {
 #[test]
 fn binary_and_ascii_stl_round_trip_exactly() {
     let mesh = tiny_mesh();
-    for (bytes, what) in [
-        (write_binary_stl(&mesh, "binary"), "binary"),
-        (write_ascii_stl(&mesh), "ascii"),
-    ] {
+    for (bytes, what) in [(write_binary_stl(&mesh, "binary"), "binary"), (write_ascii_stl(&mesh), "ascii")] {
         let back = read_bytes(&bytes, "tiny.stl").unwrap();
         assert_eq!(back.positions, corners(&mesh), "{what}");
-        assert_eq!(
-            back.triangles,
-            vec![[0, 1, 2], [3, 4, 5], [6, 7, 8], [9, 10, 11]],
-            "{what}"
-        );
+        assert_eq!(back.triangles, vec![[0, 1, 2], [3, 4, 5], [6, 7, 8], [9, 10, 11]], "{what}");
     }
 }
 
@@ -310,14 +274,8 @@ fn binary_stl_whose_header_starts_with_solid_reads_as_binary() {
     let mesh = tiny_mesh();
     let bytes = write_binary_stl(&mesh, "solid tiny exported by a CAD tool");
     assert!(bytes.starts_with(b"solid"));
-    assert_eq!(
-        read_bytes(&bytes, "solid.stl").unwrap().positions,
-        corners(&mesh)
-    );
-    assert_eq!(
-        read_bytes(&bytes, "no-extension").unwrap().positions,
-        corners(&mesh)
-    );
+    assert_eq!(read_bytes(&bytes, "solid.stl").unwrap().positions, corners(&mesh));
+    assert_eq!(read_bytes(&bytes, "no-extension").unwrap().positions, corners(&mesh));
 }
 
 #[test]
@@ -345,30 +303,19 @@ fn files_on_disk_read_by_extension_and_by_content() {
     // The extension wins over the content: an OBJ named .stl is read as STL.
     let wrong = TempFile::new("tiny.stl", &write_obj(&mesh));
     assert!(read_file(&wrong.0).is_err());
-    assert_eq!(
-        read_bytes_as(&write_obj(&mesh), "tiny.stl", Format::Obj).unwrap(),
-        mesh
-    );
+    assert_eq!(read_bytes_as(&write_obj(&mesh), "tiny.stl", Format::Obj).unwrap(), mesh);
 }
 
 #[test]
 fn fuzz_seed_corpus_files_all_read() {
     let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/fuzz/corpus"));
     let mut seeds = 0;
-    for (target, format) in [
-        ("stl", Some(Format::Stl)),
-        ("ply", Some(Format::Ply)),
-        ("obj", Some(Format::Obj)),
-        ("sniff", None),
-    ] {
+    for (target, format) in
+        [("stl", Some(Format::Stl)), ("ply", Some(Format::Ply)), ("obj", Some(Format::Obj)), ("sniff", None)]
+    {
         for entry in std::fs::read_dir(dir.join(target)).unwrap() {
             let path = entry.unwrap().path();
-            if !path
-                .file_name()
-                .unwrap()
-                .to_string_lossy()
-                .starts_with("seed-")
-            {
+            if !path.file_name().unwrap().to_string_lossy().starts_with("seed-") {
                 continue;
             }
             let bytes = std::fs::read(&path).unwrap();
@@ -399,10 +346,7 @@ fn read_error(name: &str, bytes: &[u8]) -> MeshError {
 #[test]
 fn empty_file_is_an_empty_error() {
     for name in ["e.stl", "e.ply", "e.obj", "e"] {
-        assert!(
-            matches!(read_error(name, b""), MeshError::Empty { .. }),
-            "{name}"
-        );
+        assert!(matches!(read_error(name, b""), MeshError::Empty { .. }), "{name}");
     }
 }
 
@@ -410,35 +354,17 @@ fn empty_file_is_an_empty_error() {
 fn truncated_files_are_truncated_or_header_mismatch_errors() {
     let mesh = tiny_mesh();
     let stl = write_binary_stl(&mesh, "x");
-    assert!(matches!(
-        read_error("cut.stl", &stl[..stl.len() - 20]),
-        MeshError::HeaderMismatch { .. }
-    ));
-    assert!(matches!(
-        read_error("stub.stl", &stl[..83]),
-        MeshError::Truncated { .. }
-    ));
+    assert!(matches!(read_error("cut.stl", &stl[..stl.len() - 20]), MeshError::HeaderMismatch { .. }));
+    assert!(matches!(read_error("stub.stl", &stl[..83]), MeshError::Truncated { .. }));
     let ascii = write_ascii_stl(&mesh);
-    assert!(matches!(
-        read_error("cut-ascii.stl", &ascii[..ascii.len() - 40]),
-        MeshError::Truncated { .. }
-    ));
+    assert!(matches!(read_error("cut-ascii.stl", &ascii[..ascii.len() - 40]), MeshError::Truncated { .. }));
     let ply = write_ply(&mesh, "binary_little_endian");
     // Cut inside the face lists: the minimum sizes still fit, the data does not.
-    assert!(matches!(
-        read_error("cut.ply", &ply[..ply.len() - 3]),
-        MeshError::Truncated { .. }
-    ));
+    assert!(matches!(read_error("cut.ply", &ply[..ply.len() - 3]), MeshError::Truncated { .. }));
     // Cut inside the vertices: the header's counts no longer fit at all.
-    assert!(matches!(
-        read_error("cut2.ply", &ply[..ply.len() - 40]),
-        MeshError::HeaderMismatch { .. }
-    ));
+    assert!(matches!(read_error("cut2.ply", &ply[..ply.len() - 40]), MeshError::HeaderMismatch { .. }));
     let text = write_ply(&mesh, "ascii");
-    assert!(matches!(
-        read_error("cut.ply", &text[..text.len() - 4]),
-        MeshError::Truncated { .. }
-    ));
+    assert!(matches!(read_error("cut.ply", &text[..text.len() - 4]), MeshError::Truncated { .. }));
 }
 
 #[test]
@@ -446,30 +372,19 @@ fn lying_headers_fail_fast_without_allocating_their_claims() {
     let mut stl = write_binary_stl(&tiny_mesh(), "solid liar");
     stl[80..84].copy_from_slice(&4_000_000_000u32.to_le_bytes());
     let (err, largest) = largest_allocation(|| read_bytes(&stl, "liar.stl"));
-    assert!(
-        matches!(err, Err(MeshError::HeaderMismatch { .. })),
-        "{err:?}"
-    );
+    assert!(matches!(err, Err(MeshError::HeaderMismatch { .. })), "{err:?}");
     assert!(largest < 1 << 20, "allocated {largest} bytes");
 
     let mut ply = b"ply\nformat binary_little_endian 1.0\nelement vertex 1000000000000\nproperty float x\nproperty float y\nproperty float z\nelement face 1000000000000\nproperty list uchar int vertex_indices\nend_header\n".to_vec();
     ply.extend([0u8; 1000]);
     let (err, largest) = largest_allocation(|| read_bytes(&ply, "liar.ply"));
-    assert!(
-        matches!(&err, Err(MeshError::HeaderMismatch { file, .. }) if file == "liar.ply"),
-        "{err:?}"
-    );
+    assert!(matches!(&err, Err(MeshError::HeaderMismatch { file, .. }) if file == "liar.ply"), "{err:?}");
     assert!(largest < 1 << 20, "allocated {largest} bytes");
 
-    let ascii = String::from_utf8(ply[..ply.len() - 1000].to_vec())
-        .unwrap()
-        .replace("binary_little_endian", "ascii")
+    let ascii = String::from_utf8(ply[..ply.len() - 1000].to_vec()).unwrap().replace("binary_little_endian", "ascii")
         + "0 0 0\n";
     let (err, largest) = largest_allocation(|| read_bytes(ascii.as_bytes(), "liar-ascii.ply"));
-    assert!(
-        matches!(err, Err(MeshError::HeaderMismatch { .. })),
-        "{err:?}"
-    );
+    assert!(matches!(err, Err(MeshError::HeaderMismatch { .. })), "{err:?}");
     assert!(largest < 1 << 20, "allocated {largest} bytes");
 }
 
@@ -488,80 +403,43 @@ fn a_list_claiming_four_billion_indices_fails_without_allocating_them() {
 fn nan_and_infinite_coordinates_are_non_finite_errors() {
     let mut mesh = tiny_mesh();
     mesh.positions[2].y = f64::NAN;
-    assert!(matches!(
-        read_error("nan.stl", &write_binary_stl(&mesh, "")),
-        MeshError::NonFinite { .. }
-    ));
-    assert!(matches!(
-        read_error("nan.ply", &write_ply(&mesh, "binary_big_endian")),
-        MeshError::NonFinite { .. }
-    ));
+    assert!(matches!(read_error("nan.stl", &write_binary_stl(&mesh, "")), MeshError::NonFinite { .. }));
+    assert!(matches!(read_error("nan.ply", &write_ply(&mesh, "binary_big_endian")), MeshError::NonFinite { .. }));
     mesh.positions[2].y = f64::INFINITY;
-    assert!(matches!(
-        read_error("inf.obj", &write_obj(&mesh)),
-        MeshError::NonFinite { .. }
-    ));
-    assert!(matches!(
-        read_error("inf.stl", &write_ascii_stl(&mesh)),
-        MeshError::NonFinite { .. }
-    ));
+    assert!(matches!(read_error("inf.obj", &write_obj(&mesh)), MeshError::NonFinite { .. }));
+    assert!(matches!(read_error("inf.stl", &write_ascii_stl(&mesh)), MeshError::NonFinite { .. }));
 }
 
 #[test]
 fn face_indices_out_of_range_are_errors_with_the_place() {
-    let obj = String::from_utf8(write_obj(&tiny_mesh()))
-        .unwrap()
-        .replace("f 1 2/1", "f 7 2/1");
+    let obj = String::from_utf8(write_obj(&tiny_mesh())).unwrap().replace("f 1 2/1", "f 7 2/1");
     let line = obj.lines().position(|l| l.starts_with("f 7")).unwrap() + 1;
     let err = read_error("range.obj", obj.as_bytes());
     assert_eq!(
         err.to_string(),
         format!(
             "{}: vertex index 7 at line {line} is out of range (the file has 6 vertices)",
-            std::env::temp_dir()
-                .join(format!(
-                    "mft-import-{}-range.obj/range.obj",
-                    std::process::id()
-                ))
-                .display()
+            std::env::temp_dir().join(format!("mft-import-{}-range.obj/range.obj", std::process::id())).display()
         )
     );
     let mut ply = write_ply(&tiny_mesh(), "binary_little_endian");
     let n = ply.len();
     ply[n - 4..].copy_from_slice(&6i32.to_le_bytes());
     let err = read_error("range.ply", &ply);
-    assert!(
-        matches!(&err, MeshError::IndexOutOfRange { at, index: 6, vertices: 6, .. } if at == "face 1"),
-        "{err}"
-    );
+    assert!(matches!(&err, MeshError::IndexOutOfRange { at, index: 6, vertices: 6, .. } if at == "face 1"), "{err}");
 }
 
 #[test]
 fn files_without_triangles_are_no_triangle_errors() {
     let empty_stl = write_binary_stl(&RawMesh::default(), "solid nothing");
-    assert!(matches!(
-        read_error("none.stl", &empty_stl),
-        MeshError::NoTriangles { facets: 0, .. }
-    ));
-    assert!(matches!(
-        read_error("none.obj", b"# just points\nv 0 0 0\nv 1 1 1\n"),
-        MeshError::NoTriangles { .. }
-    ));
+    assert!(matches!(read_error("none.stl", &empty_stl), MeshError::NoTriangles { facets: 0, .. }));
+    assert!(matches!(read_error("none.obj", b"# just points\nv 0 0 0\nv 1 1 1\n"), MeshError::NoTriangles { .. }));
     let cloud = b"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n1 1 1\n";
-    assert!(matches!(
-        read_error("cloud.ply", cloud),
-        MeshError::NoTriangles { .. }
-    ));
+    assert!(matches!(read_error("cloud.ply", cloud), MeshError::NoTriangles { .. }));
 }
 
 #[test]
 fn unknown_format_is_an_unknown_format_error() {
-    assert!(matches!(
-        read_error("photo", &[0x89, b'P', b'N', b'G', 0, 1, 2]),
-        MeshError::UnknownFormat { .. }
-    ));
-    assert!(matches!(
-        read_error("readme.txt", b"just some words\n"),
-        MeshError::UnknownFormat { .. }
-    ));
+    assert!(matches!(read_error("photo", &[0x89, b'P', b'N', b'G', 0, 1, 2]), MeshError::UnknownFormat { .. }));
+    assert!(matches!(read_error("readme.txt", b"just some words\n"), MeshError::UnknownFormat { .. }));
 }

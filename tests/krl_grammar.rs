@@ -26,10 +26,17 @@ fn files(opts: &KrlOptions) -> Vec<KrlFile> {
             Pass { kind: None, index: k, segments }
         })
         .collect();
-    let path = Path { kind: PathKind::Raster, mesh: MeshRef { name: "plate".into(), triangles: 0 }, params: serde_json::json!({}), passes, toolpath: None };
+    let path = Path {
+        kind: PathKind::Raster,
+        mesh: MeshRef { name: "plate".into(), triangles: 0 },
+        params: serde_json::json!({}),
+        passes,
+        toolpath: None,
+    };
     let mut cell = Cell::default_cell();
     cell.part = [900.0, -200.0, 0.0, 0.0, 0.0, 0.0];
-    let program = plan_program(&path, None, &cell, &MotionParams::default(), &ConfigParams::default()).unwrap_or_else(|e| panic!("{e}"));
+    let program = plan_program(&path, None, &cell, &MotionParams::default(), &ConfigParams::default())
+        .unwrap_or_else(|e| panic!("{e}"));
     write_krl(&program, opts).unwrap()
 }
 
@@ -49,13 +56,20 @@ fn aggregate_ok(text: &str, keys: &[&str], extra: &[&str]) -> bool {
     if fields.len() < keys.len() {
         return false;
     }
-    let numeric = fields[..keys.len()].iter().zip(keys).all(|(f, k)| f.split_once(' ').is_some_and(|(a, b)| a == *k && is_number(b)));
+    let numeric = fields[..keys.len()]
+        .iter()
+        .zip(keys)
+        .all(|(f, k)| f.split_once(' ').is_some_and(|(a, b)| a == *k && is_number(b)));
     let rest = &fields[keys.len()..];
     numeric
         && rest.len() <= extra.len()
         && rest.iter().zip(extra).all(|(f, k)| {
             f.split_once(' ').is_some_and(|(a, b)| {
-                a == *k && b.len() > 3 && b.starts_with("'B") && b.ends_with('\'') && b[2..b.len() - 1].bytes().all(|c| c == b'0' || c == b'1')
+                a == *k
+                    && b.len() > 3
+                    && b.starts_with("'B")
+                    && b.ends_with('\'')
+                    && b[2..b.len() - 1].bytes().all(|c| c == b'0' || c == b'1')
             })
         })
 }
@@ -82,7 +96,8 @@ fn check(file: &KrlFile, modules: &[String]) -> Result<(), String> {
     if lines.len() < 4 || lines[0] != "&ACCESS RVP" || lines[1] != "&REL 1" {
         return Err("missing &ACCESS RVP / &REL 1 header".into());
     }
-    let (open, close) = if ext == "dat" { (format!("DEFDAT {stem} PUBLIC"), "ENDDAT") } else { (format!("DEF {stem}( )"), "END") };
+    let (open, close) =
+        if ext == "dat" { (format!("DEFDAT {stem} PUBLIC"), "ENDDAT") } else { (format!("DEF {stem}( )"), "END") };
     if lines[2] != open {
         return Err(format!("line 3 is {:?}, expected {open:?}", lines[2]));
     }
@@ -109,7 +124,14 @@ fn check(file: &KrlFile, modules: &[String]) -> Result<(), String> {
         } else if let Some((var, value)) = l.split_once(" = ") {
             ["$BASE", "$TOOL"].contains(&var) && aggregate_ok(value, &["X", "Y", "Z", "A", "B", "C"], &[])
                 || ["$VEL.CP", "$ACC.CP", "$APO.CDIS"].contains(&var) && is_number(value)
-        } else if ["BAS (#INITMOV,0 )", "BAS (#VEL_PTP,20 )", "INTERRUPT ON 3", "GLOBAL INTERRUPT DECL 3 WHEN $STOPMESS==TRUE DO IR_STOPM ( )"].contains(l) {
+        } else if [
+            "BAS (#INITMOV,0 )",
+            "BAS (#VEL_PTP,20 )",
+            "INTERRUPT ON 3",
+            "GLOBAL INTERRUPT DECL 3 WHEN $STOPMESS==TRUE DO IR_STOPM ( )",
+        ]
+        .contains(l)
+        {
             true
         } else if let Some(name) = l.strip_suffix("( )") {
             modules.iter().any(|m| m == name)
@@ -127,7 +149,11 @@ fn check(file: &KrlFile, modules: &[String]) -> Result<(), String> {
 }
 
 fn check_all(files: &[KrlFile]) -> Result<(), String> {
-    let modules: Vec<String> = files.iter().filter(|f| f.name.ends_with(".src")).map(|f| f.name.trim_end_matches(".src").to_string()).collect();
+    let modules: Vec<String> = files
+        .iter()
+        .filter(|f| f.name.ends_with(".src"))
+        .map(|f| f.name.trim_end_matches(".src").to_string())
+        .collect();
     let stems: HashMap<&str, usize> = files.iter().fold(HashMap::new(), |mut m, f| {
         *m.entry(f.name.rsplit_once('.').unwrap().0).or_default() += 1;
         m
@@ -178,7 +204,11 @@ fn krllint_finds_nothing() {
     };
     let dir = std::env::temp_dir().join(format!("mft-krllint-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for opts in [KrlOptions::default(), KrlOptions { max_lines: 30, ..KrlOptions::default() }, KrlOptions { axes: true, name: "AXES".into(), ..KrlOptions::default() }] {
+    for opts in [
+        KrlOptions::default(),
+        KrlOptions { max_lines: 30, ..KrlOptions::default() },
+        KrlOptions { axes: true, name: "AXES".into(), ..KrlOptions::default() },
+    ] {
         for f in files(&opts) {
             std::fs::write(dir.join(&f.name), &f.text).unwrap();
         }
@@ -191,10 +221,17 @@ fn krllint_finds_nothing() {
     let clean = strip_ansi(&report);
     let counts: Vec<&str> = clean
         .lines()
-        .filter(|l| ["violated conventions", "possible refactorings", "found warnings", "found errors", "fatal errors"].iter().any(|k| l.ends_with(k)))
+        .filter(|l| {
+            ["violated conventions", "possible refactorings", "found warnings", "found errors", "fatal errors"]
+                .iter()
+                .any(|k| l.ends_with(k))
+        })
         .collect();
     assert!(out.status.success() && counts.len() == 5, "krllint output not understood: {report}");
-    assert!(counts.iter().all(|l| l.trim_start_matches(|c: char| !c.is_ascii_digit()).starts_with("0 ")), "krllint: {report}");
+    assert!(
+        counts.iter().all(|l| l.trim_start_matches(|c: char| !c.is_ascii_digit()).starts_with("0 ")),
+        "krllint: {report}"
+    );
     assert!(!clean.lines().any(|l| l.trim_end().ends_with(']')), "krllint: {report}");
 }
 
@@ -218,7 +255,9 @@ fn strip_ansi(s: &str) -> String {
 
 /// The krllint command, if installed: `krllint` on PATH or `python3 -m krllint`.
 fn krllint() -> Option<Vec<String>> {
-    let runs = |cmd: &[&str]| std::process::Command::new(cmd[0]).args(&cmd[1..]).arg("--version").output().is_ok_and(|o| o.status.success());
+    let runs = |cmd: &[&str]| {
+        std::process::Command::new(cmd[0]).args(&cmd[1..]).arg("--version").output().is_ok_and(|o| o.status.success())
+    };
     if runs(&["krllint"]) {
         Some(vec!["krllint".into()])
     } else if runs(&["python3", "-m", "krllint"]) {

@@ -64,7 +64,12 @@ fn edge_one_starts_at_the_lowest_corner_and_edges_run_counter_clockwise() {
     let e = &part.boundary.edges;
     assert_eq!(e.len(), 4);
     let corners: Vec<DVec3> = e.iter().map(|e| e.start).collect();
-    let want = [DVec3::new(0.0, 0.0, 0.0), DVec3::new(800.0, 0.0, 0.0), DVec3::new(800.0, 500.0, 0.0), DVec3::new(0.0, 500.0, 0.0)];
+    let want = [
+        DVec3::new(0.0, 0.0, 0.0),
+        DVec3::new(800.0, 0.0, 0.0),
+        DVec3::new(800.0, 500.0, 0.0),
+        DVec3::new(0.0, 500.0, 0.0),
+    ];
     for (c, w) in corners.iter().zip(want) {
         assert!(c.distance(w) < 1e-3, "corner {c} expected {w}");
     }

@@ -41,12 +41,30 @@ fn spacing_from_every_edge(part: &Part) -> Vec<(f64, f64)> {
 #[test]
 fn coarse_cylinder_and_saddle_keep_the_spacing_everywhere() {
     // Radius 150, facets about 26 x 50 mm (sag 0.6 mm).
-    let cylinder = grid((-1.0, 1.0, 10), (0.0, 600.0, 12), 0.6, |_, _| true, |t, y| DVec3::new(150.0 * t.sin(), y, 150.0 * t.cos()));
+    let cylinder = grid(
+        (-1.0, 1.0, 10),
+        (0.0, 600.0, 12),
+        0.6,
+        |_, _| true,
+        |t, y| DVec3::new(150.0 * t.sin(), y, 150.0 * t.cos()),
+    );
     // z = (x² − y²)/800 over 600 x 600, facets about 40 mm.
-    let saddle = grid((-300.0, 300.0, 15), (-300.0, 300.0, 15), 0.6, |_, _| true, |x, y| DVec3::new(x, y, (x * x - y * y) / 800.0));
+    let saddle = grid(
+        (-300.0, 300.0, 15),
+        (-300.0, 300.0, 15),
+        0.6,
+        |_, _| true,
+        |x, y| DVec3::new(x, y, (x * x - y * y) / 800.0),
+    );
     for part in [part_of("cylinder r 150", cylinder), part_of("saddle", saddle)] {
         for (edge, (within, worst)) in spacing_from_every_edge(&part).into_iter().enumerate() {
-            assert!(within == 1.0 && worst < 0.005 * S, "{} edge #{}: {:.2}% within 0.5%, worst {worst:.3} mm", part.name, edge + 1, 100.0 * within);
+            assert!(
+                within == 1.0 && worst < 0.005 * S,
+                "{} edge #{}: {:.2}% within 0.5%, worst {worst:.3} mm",
+                part.name,
+                edge + 1,
+                100.0 * within
+            );
         }
     }
 }
@@ -59,15 +77,29 @@ fn coarse_torus_and_ellipsoid_keep_the_spacing_but_at_a_few_points() {
     // where the parallel curves focus into cusps on its outer equator
     // (positive curvature, 560 mm from the edge), on the ellipsoid near
     // the tips (notes/plan-decisions.md).
-    let torus = grid((-0.8, 0.8, 14), (-1.2, 1.2, 10), 0.6, |_, _| true, |u, v| {
-        DVec3::new((500.0 + 180.0 * v.cos()) * u.cos(), (500.0 + 180.0 * v.cos()) * u.sin(), 180.0 * v.sin())
-    });
-    let ellipsoid = grid((0.02, PI - 0.02, 28), (0.0, FRAC_PI_2, 14), 0.6, |_, _| true, |t, p| {
-        DVec3::new(1000.0 * t.cos(), 500.0 * t.sin() * p.cos(), 500.0 * t.sin() * p.sin())
-    });
+    let torus = grid(
+        (-0.8, 0.8, 14),
+        (-1.2, 1.2, 10),
+        0.6,
+        |_, _| true,
+        |u, v| DVec3::new((500.0 + 180.0 * v.cos()) * u.cos(), (500.0 + 180.0 * v.cos()) * u.sin(), 180.0 * v.sin()),
+    );
+    let ellipsoid = grid(
+        (0.02, PI - 0.02, 28),
+        (0.0, FRAC_PI_2, 14),
+        0.6,
+        |_, _| true,
+        |t, p| DVec3::new(1000.0 * t.cos(), 500.0 * t.sin() * p.cos(), 500.0 * t.sin() * p.sin()),
+    );
     for part in [part_of("torus patch", torus), part_of("coarse ellipsoid", ellipsoid)] {
         for (edge, (within, worst)) in spacing_from_every_edge(&part).into_iter().enumerate() {
-            assert!(within >= 0.995 && worst < 1.0, "{} edge #{}: {:.2}% within 0.5%, worst {worst:.3} mm", part.name, edge + 1, 100.0 * within);
+            assert!(
+                within >= 0.995 && worst < 1.0,
+                "{} edge #{}: {:.2}% within 0.5%, worst {worst:.3} mm",
+                part.name,
+                edge + 1,
+                100.0 * within
+            );
         }
     }
 }

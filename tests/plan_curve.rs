@@ -10,7 +10,13 @@ use mft::plan::{curve, raster, CurveParams, PlanError, RasterParams, Surface};
 fn plate_part() -> mft::mesh::Part {
     let mesh = plate(400.0, 300.0, 20, 15, |_, _| true);
     let b = boundary(&mesh);
-    let b = with_edges(&mesh, b, &[&|p: DVec3| p.y < 1e-9, &|p: DVec3| p.x > 400.0 - 1e-9, &|p: DVec3| p.y > 300.0 - 1e-9, &|p: DVec3| p.x < 1e-9]);
+    let b = with_edges(
+        &mesh,
+        b,
+        &[&|p: DVec3| p.y < 1e-9, &|p: DVec3| p.x > 400.0 - 1e-9, &|p: DVec3| p.y > 300.0 - 1e-9, &|p: DVec3| {
+            p.x < 1e-9
+        }],
+    );
     part("plate", mesh, b)
 }
 
@@ -27,7 +33,11 @@ fn curve_from_an_edge_is_parallel_and_reaches_both_side_edges() {
     let json = path.to_json();
     assert!(json.contains("\"kind\":\"curve\"") && json.contains("\"distance\":123.0"));
     let e = curve(&part, &CurveParams { edge: 4, distance: 450.0, max_gap: 5.0, tolerance: 0.05 }).unwrap_err();
-    assert!(matches!(e, PlanError::BeyondSurface { .. }) && e.to_string().starts_with("distance: 450 mm is beyond the surface"), "{e}");
+    assert!(
+        matches!(e, PlanError::BeyondSurface { .. })
+            && e.to_string().starts_with("distance: 450 mm is beyond the surface"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -41,7 +51,10 @@ fn raster_parameters_are_checked_and_named() {
     p.steps = vec![10.0, -1.0];
     assert_eq!(raster(&part, &p).unwrap_err().to_string(), "steps[1]: must be a finite number greater than 0 (got -1)");
     let p = RasterParams::new(7, 20.0);
-    assert_eq!(raster(&part, &p).unwrap_err().to_string(), "edge: there is no edge #7 (the part has 4 edges, #1 to #4)");
+    assert_eq!(
+        raster(&part, &p).unwrap_err().to_string(),
+        "edge: there is no edge #7 (the part has 4 edges, #1 to #4)"
+    );
     let mut p = RasterParams::new(1, 20.0);
     p.max_gap = 0.0;
     assert!(raster(&part, &p).unwrap_err().to_string().starts_with("max_gap:"));
@@ -71,7 +84,13 @@ fn raster_with_variable_steps_puts_each_pass_at_its_distance() {
 /// Plane region above the valley y = 100 |x − 200| / 200, 0 <= x <= 400, up to y = 400.
 fn valley() -> mft::mesh::Mesh {
     let f = |x: f64| 100.0 * (x - 200.0).abs() / 200.0;
-    grid((0.0, 400.0, 40), (0.0, 400.0, 40), 0.5, |_, _| true, move |u, v| DVec3::new(u, f(u) + v * (400.0 - f(u)) / 400.0, 0.0))
+    grid(
+        (0.0, 400.0, 40),
+        (0.0, 400.0, 40),
+        0.5,
+        |_, _| true,
+        move |u, v| DVec3::new(u, f(u) + v * (400.0 - f(u)) / 400.0, 0.0),
+    )
 }
 
 /// Whether segments ab and cd (in the plane z = 0) cross.
@@ -89,20 +108,36 @@ fn raster_from_a_concave_edge_has_no_loops_and_keeps_its_distance() {
     let f = |x: f64| 100.0 * (x - 200.0).abs() / 200.0;
     let edge = edge_where(&mesh, &b, |p| (p.y - f(p.x)).abs() < 1e-9);
     // The mesh's own valley (its jittered apex vertex chamfers the corner a little).
-    let mut reference: Vec<DVec3> = edge.iter().map(|&h| mesh.positions[mesh.half_edge_vertices(h as usize).0 as usize]).collect();
+    let mut reference: Vec<DVec3> =
+        edge.iter().map(|&h| mesh.positions[mesh.half_edge_vertices(h as usize).0 as usize]).collect();
     reference.push(mesh.positions[mesh.half_edge_vertices(*edge.last().unwrap() as usize).1 as usize]);
     let r = raster_passes(s, &edge, &mft::plan::RasterParams::new(1, 29.4)).unwrap();
     assert_on_mesh(&mesh, &r.passes);
     let lines: Vec<Vec<DVec3>> = r.passes.iter().flat_map(polylines).collect();
     // No pass crosses itself or another.
-    let segs: Vec<(usize, usize, DVec3, DVec3)> =
-        lines.iter().enumerate().flat_map(|(l, pts)| pts.windows(2).enumerate().map(move |(i, w)| (l, i, w[0], w[1]))).collect();
+    let segs: Vec<(usize, usize, DVec3, DVec3)> = lines
+        .iter()
+        .enumerate()
+        .flat_map(|(l, pts)| pts.windows(2).enumerate().map(move |(i, w)| (l, i, w[0], w[1])))
+        .collect();
     for (i, a) in segs.iter().enumerate() {
         for b in &segs[i + 1..] {
             if a.0 == b.0 && b.1 <= a.1 + 1 {
                 continue;
             }
-            assert!(!cross(a.2, a.3, b.2, b.3), "line {} segment {} crosses line {} segment {} at {:?} {:?} / {:?} {:?}; kinds {:?}", a.0, a.1, b.0, b.1, a.2, a.3, b.2, b.3, r.kinds);
+            assert!(
+                !cross(a.2, a.3, b.2, b.3),
+                "line {} segment {} crosses line {} segment {} at {:?} {:?} / {:?} {:?}; kinds {:?}",
+                a.0,
+                a.1,
+                b.0,
+                b.1,
+                a.2,
+                a.3,
+                b.2,
+                b.3,
+                r.kinds
+            );
         }
     }
     // Every point of a regular pass with a perpendicular foot on the valley

@@ -116,7 +116,10 @@ fn raster_progress_is_told_after_each_pass_in_order_and_below_one() {
     let (mesh, b, edge) = cylinder_and_minus_60_edge();
     let s = Surface { mesh: &mesh, boundary: &b };
     let mut told: Vec<(f64, String)> = Vec::new();
-    let r = raster_passes_with_progress(s, &edge, &RasterParams::new(1, S), &mut |f, stage| told.push((f, stage.to_string()))).unwrap();
+    let r = raster_passes_with_progress(s, &edge, &RasterParams::new(1, S), &mut |f, stage| {
+        told.push((f, stage.to_string()))
+    })
+    .unwrap();
     let regular = r.kinds.iter().filter(|k| **k == PassKind::Regular).count();
     assert_eq!(told.len(), regular);
     for (k, (f, stage)) in told.iter().enumerate() {

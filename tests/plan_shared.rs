@@ -66,7 +66,12 @@ fn check_every_edge(name: &str, spacing_tol: f64, share: f64) {
         let n = errs.len();
         let worst = errs.iter().copied().fold(0.0, f64::max);
         let within = errs.iter().filter(|&&x| x < 0.005 * S).count() as f64 / n as f64;
-        assert!(n > 1000 && worst < spacing_tol && within >= share, "{name} edge #{}: spacing error up to {worst:.3} mm, {:.1}% within 0.5%, over {n} points", e.id, 100.0 * within);
+        assert!(
+            n > 1000 && worst < spacing_tol && within >= share,
+            "{name} edge #{}: spacing error up to {worst:.3} mm, {:.1}% within 0.5%, over {n} points",
+            e.id,
+            100.0 * within
+        );
         let cov = fast_coverage(&part, &r, 0.5 * S * 1.02);
         assert!(cov >= 0.995, "{name} edge #{}: coverage {cov:.4}", e.id);
         // Passes come in order from the edge.
@@ -122,7 +127,10 @@ fn shared_cylinder_pass_k_is_at_f_plus_k_s_from_the_minus_60_degree_edge() {
             assert!((d - along).abs() < 0.5, "pass {k}: {d} vs {along}");
         }
     }
-    assert_eq!(r.kinds.iter().filter(|k| **k == PassKind::Regular).count(), (400.0 * 120f64.to_radians() / S).floor() as usize);
+    assert_eq!(
+        r.kinds.iter().filter(|k| **k == PassKind::Regular).count(),
+        (400.0 * 120f64.to_radians() / S).floor() as usize
+    );
 }
 
 #[test]
@@ -215,7 +223,11 @@ fn real_scans_plan_on_the_mesh_or_name_the_parameter() {
                 Err(err) => assert!(err.to_string().starts_with("step:"), "{name} edge #{}: {err}", e.id),
             }
         }
-        assert!(planned * 2 > part.boundary.edges.len(), "{name}: {planned} of {} edges planned", part.boundary.edges.len());
+        assert!(
+            planned * 2 > part.boundary.edges.len(),
+            "{name}: {planned} of {} edges planned",
+            part.boundary.edges.len()
+        );
     }
 }
 

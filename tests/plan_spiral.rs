@@ -111,7 +111,10 @@ fn spiral_names_bad_parameters() {
     let e = spiral(&part, &SpiralParams::new(Centre::Point([50.0, 50.0, 0.0]), 0.0)).unwrap_err();
     assert_eq!(e.to_string(), "pitch: must be a finite number greater than 0 (got 0)");
     let e = spiral(&part, &SpiralParams::new(Centre::Point([50.0, 50.0, 7.0]), 10.0)).unwrap_err();
-    assert!(matches!(e, PlanError::CentreOffMesh { .. }) && e.to_string().starts_with("centre: (50, 50, 7) is 7.000 mm"), "{e}");
+    assert!(
+        matches!(e, PlanError::CentreOffMesh { .. }) && e.to_string().starts_with("centre: (50, 50, 7) is 7.000 mm"),
+        "{e}"
+    );
     let e = spiral(&part, &SpiralParams::new(Centre::Hole(1), 10.0)).unwrap_err();
     assert_eq!(e.to_string(), "centre: there is no hole #1 (the part has 0 holes)");
     let path = spiral(&part, &SpiralParams::new(Centre::Point([50.0, 50.0, 0.0]), 10.0)).unwrap();

@@ -70,9 +70,7 @@ fn walk_through_vertices_and_along_edges_neither_stalls_nor_branches() {
     let s = Surface { mesh: &mesh, boundary: &b };
     for y in [0.0, 30.0, 50.0, 100.0] {
         // Start at the vertex (0, y) or on the boundary; plane y = const.
-        let f = (0..mesh.face_count())
-            .find(|&f| distance_to_face(&mesh, f, DVec3::new(0.0, y, 0.0)) < 1e-12)
-            .unwrap();
+        let f = (0..mesh.face_count()).find(|&f| distance_to_face(&mesh, f, DVec3::new(0.0, y, 0.0)) < 1e-12).unwrap();
         let st = WalkStart {
             p: DVec3::new(0.0, y, 0.0),
             at: Location::Face(f as u32),
@@ -85,7 +83,12 @@ fn walk_through_vertices_and_along_edges_neither_stalls_nor_branches() {
         let mut total = 0.0;
         let end = walk_section(
             s,
-            &WalkStart { p: DVec3::ZERO, at: Location::Face(0), plane: Plane::through(DVec3::ZERO, DVec3::new(1.0, -1.0, 0.0)).unwrap(), toward: DVec3::new(1.0, 1.0, 0.0) },
+            &WalkStart {
+                p: DVec3::ZERO,
+                at: Location::Face(0),
+                plane: Plane::through(DVec3::ZERO, DVec3::new(1.0, -1.0, 0.0)).unwrap(),
+                toward: DVec3::new(1.0, 1.0, 0.0),
+            },
             true,
             |c| {
                 total += c.len;
@@ -107,7 +110,12 @@ fn walk_bridges_a_hole_in_line_and_counts_the_gap_as_a_chord() {
     let s = Surface { mesh: &mesh, boundary: &b };
     let y = 151.3;
     let f = (0..mesh.face_count()).find(|&f| distance_to_face(&mesh, f, DVec3::new(50.0, y, 0.0)) < 1e-12).unwrap();
-    let st = WalkStart { p: DVec3::new(50.0, y, 0.0), at: Location::Face(f as u32), plane: Plane::through(DVec3::new(50.0, y, 0.0), DVec3::Y).unwrap(), toward: DVec3::X };
+    let st = WalkStart {
+        p: DVec3::new(50.0, y, 0.0),
+        at: Location::Face(f as u32),
+        plane: Plane::through(DVec3::new(50.0, y, 0.0), DVec3::Y).unwrap(),
+        toward: DVec3::X,
+    };
     let WalkEnd::Reached(l) = walk_distance(s, &st, 200.0, true) else { panic!() };
     assert!(l.p.distance(DVec3::new(250.0, y, 0.0)) < 1e-9);
     assert!(matches!(l.at, Location::Face(_)));
@@ -117,7 +125,8 @@ fn walk_bridges_a_hole_in_line_and_counts_the_gap_as_a_chord() {
     let WalkEnd::Boundary { at, .. } = walk_distance(s, &st, 200.0, false) else { panic!() };
     assert!((at.x - 100.0).abs() < 1e-9);
     // Starting inside the hole.
-    let st = WalkStart { p: DVec3::new(150.0, y, 0.0), at: Location::Hole(l_hole(&b)), plane: st.plane, toward: DVec3::X };
+    let st =
+        WalkStart { p: DVec3::new(150.0, y, 0.0), at: Location::Hole(l_hole(&b)), plane: st.plane, toward: DVec3::X };
     let WalkEnd::Reached(l) = walk_distance(s, &st, 80.0, true) else { panic!() };
     assert!(l.p.distance(DVec3::new(230.0, y, 0.0)) < 1e-9);
 }

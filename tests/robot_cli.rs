@@ -18,11 +18,20 @@ fn scratch(name: &str) -> PathBuf {
 fn plate_path(passes: usize) -> String {
     let passes = (0..passes)
         .map(|k| {
-            let points = (0..=30).map(|i| PathPoint { p: DVec3::new(10.0 * i as f64, 29.4 * k as f64, 0.0), n: DVec3::Z, face: 0 }).collect();
+            let points = (0..=30)
+                .map(|i| PathPoint { p: DVec3::new(10.0 * i as f64, 29.4 * k as f64, 0.0), n: DVec3::Z, face: 0 })
+                .collect();
             Pass { kind: None, index: k, segments: vec![Segment { points }] }
         })
         .collect();
-    Path { kind: PathKind::Raster, mesh: MeshRef { name: "plate".into(), triangles: 2 }, params: serde_json::json!({}), passes, toolpath: None }.to_json()
+    Path {
+        kind: PathKind::Raster,
+        mesh: MeshRef { name: "plate".into(), triangles: 2 },
+        params: serde_json::json!({}),
+        passes,
+        toolpath: None,
+    }
+    .to_json()
 }
 
 fn cell(robot: &str, x: f64) -> String {
@@ -31,11 +40,17 @@ fn cell(robot: &str, x: f64) -> String {
 
 fn run(dir: &std::path::Path, args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_mft")).current_dir(dir).args(args).output().unwrap();
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
 }
 
 fn listing(dir: &std::path::Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir).map(|r| r.map(|e| e.unwrap().file_name().to_string_lossy().into()).collect()).unwrap_or_default();
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .map(|r| r.map(|e| e.unwrap().file_name().to_string_lossy().into()).collect())
+        .unwrap_or_default();
     v.sort();
     v
 }
@@ -45,7 +60,10 @@ fn writes_src_dat_and_csv() {
     let d = scratch("ok");
     std::fs::write(d.join("plate.json"), plate_path(3)).unwrap();
     std::fs::write(d.join("cell.json"), cell("KR16 L6-2", 900.0)).unwrap();
-    let (code, out, err) = run(&d, &["krl", "plate.json", "-o", "out", "--cell", "cell.json", "--csv", "--name", "PLATE", "--speed", "50"]);
+    let (code, out, err) = run(
+        &d,
+        &["krl", "plate.json", "-o", "out", "--cell", "cell.json", "--csv", "--name", "PLATE", "--speed", "50"],
+    );
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("PLATE") && out.contains("cycle time"), "{out}");
     assert_eq!(listing(&d.join("out")), ["PLATE.csv", "PLATE.dat", "PLATE.src"]);
@@ -139,7 +157,8 @@ fn a_planner_refuses_bad_robot_options_before_writing_its_path_file() {
     let d = scratch("early");
     let mesh = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes/plate_holes.stl");
     for flag in ["--smooth-normals=-1", "--speed=0", "--standoff=-5"] {
-        let (code, _, err) = run(&d, &["raster", mesh, "--edge", "1", "--step", "29.4", "-o", "path.json", "--krl", "out", flag]);
+        let (code, _, err) =
+            run(&d, &["raster", mesh, "--edge", "1", "--step", "29.4", "-o", "path.json", "--krl", "out", flag]);
         assert_eq!(code, 2, "{flag}: {err}");
         assert!(err.contains(flag) && err.trim_end().lines().count() == 1, "the error names the flag: {err}");
         assert!(!d.join("path.json").exists() && !d.join("out").exists(), "{flag}: nothing is written");

@@ -92,7 +92,8 @@ fn zigzag_keeps_the_vector_acceleration_and_orientation_limits() {
     let timing = time(&portions, &m);
     assert_within(&timing.waypoints, &m);
     // The straight run far from the zig-zag keeps the paper's regime speed.
-    let fast = timing.waypoints.iter().filter(|q| q.w.p.x > 260.0 && q.w.p.x < 440.0).map(|q| q.v).fold(f64::MAX, f64::min);
+    let fast =
+        timing.waypoints.iter().filter(|q| q.w.p.x > 260.0 && q.w.p.x < 440.0).map(|q| q.v).fold(f64::MAX, f64::min);
     assert!((fast - m.speed).abs() < 1e-9, "regime speed on the straight: {fast}");
     // The zig-zag is slowed: velocity turns by 90° every 1.06 mm.
     let slow = timing.waypoints.iter().filter(|q| q.w.p.x > 601.0 && q.w.p.x < 614.0).map(|q| q.v).fold(0.0, f64::max);
@@ -132,11 +133,19 @@ fn winglet_raster_keeps_the_limits_in_the_cell() {
     // A, B, C as the controller sees them: within the planner's limits
     // with the margin the Euler angles take away from the true rotation.
     let wrap = |x: f64| x - 360.0 * (x / 360.0).round();
-    let dabc: Vec<DVec3> = poses.windows(2).map(|w| DVec3::from_array(std::array::from_fn(|k| wrap(w[1].abc[k] - w[0].abc[k])))).collect();
+    let dabc: Vec<DVec3> =
+        poses.windows(2).map(|w| DVec3::from_array(std::array::from_fn(|k| wrap(w[1].abc[k] - w[0].abc[k])))).collect();
     let (om, al) = rate_and_accel(&t, &dabc);
-    assert!(om <= 1.5 * m.max_rot_speed && al <= 1.5 * m.max_rot_accel, "A, B, C rate {om} deg/s, acceleration {al} deg/s²");
+    assert!(
+        om <= 1.5 * m.max_rot_speed && al <= 1.5 * m.max_rot_accel,
+        "A, B, C rate {om} deg/s, acceleration {al} deg/s²"
+    );
     let paper: f64 = program.portions.iter().map(|p| p.1.duration).sum();
-    assert!(program.cycle_time >= paper - 1e-6 && program.cycle_time < 10.0 * paper, "cycle time {} s, paper {paper} s", program.cycle_time);
+    assert!(
+        program.cycle_time >= paper - 1e-6 && program.cycle_time < 10.0 * paper,
+        "cycle time {} s, paper {paper} s",
+        program.cycle_time
+    );
     println!("winglet raster: {} poses, cycle time {:.1} s (paper profiles alone {paper:.1} s), A,B,C rate {om:.1} deg/s, acceleration {al:.1} deg/s²", poses.len(), program.cycle_time);
 }
 
@@ -146,7 +155,9 @@ fn smoothed_tool_axes_keep_the_tcp_over_its_point_and_shorten_the_winglet_cycle(
     let path = mft::plan::raster(&part, &RasterParams::new(1, 29.4)).unwrap();
     let facet = MotionParams { speed: 300.0, ..MotionParams::default() };
     let smooth = MotionParams { smooth_normals: 20.0, ..facet.clone() };
-    let plan = |m: &MotionParams| plan_program(&path, Some(&part.mesh), &Cell::default_cell(), m, &ConfigParams::default()).unwrap();
+    let plan = |m: &MotionParams| {
+        plan_program(&path, Some(&part.mesh), &Cell::default_cell(), m, &ConfigParams::default()).unwrap()
+    };
     let (a, b) = (plan(&facet), plan(&smooth));
     // Every scan TCP still lies at the standoff from its own path point,
     // along a unit axis within a few degrees of that point's facet normal.
@@ -156,9 +167,18 @@ fn smoothed_tool_axes_keep_the_tcp_over_its_point_and_shorten_the_winglet_cycle(
         let q = path.passes[src.pass].segments[src.segment].points[src.point];
         let axis = -w.r.z_axis;
         assert!((w.p - (q.p + axis * smooth.standoff)).length() < 1e-9);
-        assert!(axis.angle_between(q.n).to_degrees() < 10.0, "axis {:.2}° off the facet normal", axis.angle_between(q.n).to_degrees());
+        assert!(
+            axis.angle_between(q.n).to_degrees() < 10.0,
+            "axis {:.2}° off the facet normal",
+            axis.angle_between(q.n).to_degrees()
+        );
     }
-    assert!(b.cycle_time < 0.8 * a.cycle_time, "cycle time {} s smoothed, {} s with facet normals", b.cycle_time, a.cycle_time);
+    assert!(
+        b.cycle_time < 0.8 * a.cycle_time,
+        "cycle time {} s smoothed, {} s with facet normals",
+        b.cycle_time,
+        a.cycle_time
+    );
     // Invalid windows are refused by name.
     let bad = MotionParams { smooth_normals: -1.0, ..facet };
     assert!(matches!(bad.validate(), Err(mft::motion::MotionError::BadParameter { name: "smooth_normals", .. })));

@@ -55,7 +55,8 @@ fn cylinder_cell() -> Cell {
 }
 
 fn program(path: &Path) -> RobotProgram {
-    plan_program(path, None, &cylinder_cell(), &MotionParams::default(), &ConfigParams::default()).unwrap_or_else(|e| panic!("{e}"))
+    plan_program(path, None, &cylinder_cell(), &MotionParams::default(), &ConfigParams::default())
+        .unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// The numbers of every `{X ..,Y ..}`-style target on PTP/LIN lines, in order.
@@ -120,7 +121,8 @@ fn joints_reproduce_every_pose_in_one_configuration() {
         let tcp = prog.robot.opw.forward(&q.joints) * tool;
         assert!(tcp.translation.distance(q.p) < 1e-3, "pose {i}");
         let r = matrix_from_abc(q.abc);
-        let err = (tcp.matrix3.transpose() * r - DMat3::IDENTITY).to_cols_array().iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let err =
+            (tcp.matrix3.transpose() * r - DMat3::IDENTITY).to_cols_array().iter().fold(0.0f64, |m, x| m.max(x.abs()));
         assert!(err < 1e-5, "pose {i}: rotation off by {err}");
         assert_eq!(prog.robot.status(&q.joints), prog.status, "pose {i}");
         assert!(q.joints[4].abs() >= 5.0 && prog.robot.within_limits(&q.joints));
@@ -155,7 +157,8 @@ fn a_hole_inside_a_pass_is_crossed_lifted_by_retract() {
     assert_eq!(kinds.len(), 7, "{kinds:?}");
     let hole_link = &portions[3];
     assert_eq!(hole_link.kind, PoseKind::Link);
-    let lift = hole_link.waypoints.iter().map(|w| w.p.dot(DVec3::new(w.p.x, 0.0, w.p.z).normalize()) - R - params.standoff);
+    let lift =
+        hole_link.waypoints.iter().map(|w| w.p.dot(DVec3::new(w.p.x, 0.0, w.p.z).normalize()) - R - params.standoff);
     let lift = lift.fold(f64::MIN, f64::max);
     assert!(lift >= params.retract - 1.0, "lifted {lift} mm");
     // Links between passes at the ends of a convex surface stay straight.
@@ -194,7 +197,10 @@ fn a_link_over_a_ridge_is_lifted_clear_of_the_mesh() {
         kind: PathKind::Raster,
         mesh: MeshRef { name: "roof".into(), triangles: 4 },
         params: serde_json::json!({}),
-        passes: vec![Pass { kind: None, index: 0, segments: vec![side(-200.0)] }, Pass { kind: None, index: 1, segments: vec![side(200.0)] }],
+        passes: vec![
+            Pass { kind: None, index: 0, segments: vec![side(-200.0)] },
+            Pass { kind: None, index: 1, segments: vec![side(200.0)] },
+        ],
         toolpath: None,
     };
     let params = MotionParams::default();
@@ -219,7 +225,8 @@ fn an_unreachable_pass_is_named_with_its_point() {
     for q in path.passes[1].segments[0].points.iter_mut() {
         q.p += DVec3::Y * 3000.0;
     }
-    let e = plan_program(&path, None, &cylinder_cell(), &MotionParams::default(), &ConfigParams::default()).unwrap_err();
+    let e =
+        plan_program(&path, None, &cylinder_cell(), &MotionParams::default(), &ConfigParams::default()).unwrap_err();
     let msg = e.to_string();
     assert!(msg.contains("pass 1 point 50 "), "{msg}");
     assert!(msg.contains("move the part closer"), "{msg}");

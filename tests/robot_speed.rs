@@ -19,7 +19,9 @@ fn speed_at(t: &Timed, s: f64) -> f64 {
 fn max_accel(t: &Timed) -> f64 {
     let n = 20000;
     let h = t.duration / n as f64;
-    (1..n).map(|i| ((speed_at(t, (i + 1) as f64 * h) - speed_at(t, (i - 1) as f64 * h)) / (2.0 * h)).abs()).fold(0.0, f64::max)
+    (1..n)
+        .map(|i| ((speed_at(t, (i + 1) as f64 * h) - speed_at(t, (i - 1) as f64 * h)) / (2.0 * h)).abs())
+        .fold(0.0, f64::max)
 }
 
 fn all_timings() -> Vec<Timed> {
@@ -84,11 +86,19 @@ fn toolpath_times_rise_and_match_the_distances() {
     // Three passes on the plane z = 0, 29.4 mm apart, 300 mm long.
     let passes = (0..3)
         .map(|k| {
-            let points = (0..=30).map(|i| PathPoint { p: DVec3::new(10.0 * i as f64, 29.4 * k as f64, 0.0), n: DVec3::Z, face: 0 }).collect();
+            let points = (0..=30)
+                .map(|i| PathPoint { p: DVec3::new(10.0 * i as f64, 29.4 * k as f64, 0.0), n: DVec3::Z, face: 0 })
+                .collect();
             Pass { kind: None, index: k, segments: vec![Segment { points }] }
         })
         .collect();
-    let path = Path { kind: PathKind::Raster, mesh: MeshRef { name: "plane".into(), triangles: 0 }, params: serde_json::json!({}), passes, toolpath: None };
+    let path = Path {
+        kind: PathKind::Raster,
+        mesh: MeshRef { name: "plane".into(), triangles: 0 },
+        params: serde_json::json!({}),
+        passes,
+        toolpath: None,
+    };
     let params = MotionParams::default();
     let portions = link(&path, None, &params).unwrap();
     let timing = time(&portions, &params);

@@ -45,7 +45,9 @@ fn facet_raster(facets: &[(DVec3, DVec3)], step: f64, spacing: f64) -> Path {
             match points.last() {
                 Some(q) if q.p.distance(*p) < spacing => continue,
                 // A gap (a hole or the boundary's notch) splits the pass.
-                Some(q) if q.p.distance(*p) > 3.0 * spacing => segments.push(Segment { points: std::mem::take(&mut points) }),
+                Some(q) if q.p.distance(*p) > 3.0 * spacing => {
+                    segments.push(Segment { points: std::mem::take(&mut points) })
+                }
                 _ => {}
             }
             points.push(PathPoint { p: *p, n: *n, face: 0 });

@@ -167,7 +167,8 @@ fn straight_edge(view: &JsValue, id: u32) -> (usize, f64) {
     let edges: Array = get(view, "edges").dyn_into().unwrap();
     let e = edges.get(id - 1);
     let pts = get(&e, "points").dyn_into::<Float32Array>().unwrap().to_vec();
-    let axis = (0..2).find(|&k| pts.chunks(3).all(|c| (c[k] - pts[k]).abs() < 1e-3)).expect("a straight edge along x or y");
+    let axis =
+        (0..2).find(|&k| pts.chunks(3).all(|c| (c[k] - pts[k]).abs() < 1e-3)).expect("a straight edge along x or y");
     (axis, pts[axis] as f64)
 }
 

@@ -31,12 +31,7 @@ pub fn shared_mesh(name: &str) -> std::path::PathBuf {
 
 /// On-CPU nanoseconds of this thread so far (Linux schedstat), if readable.
 pub fn thread_cpu_ns() -> Option<u64> {
-    std::fs::read_to_string("/proc/thread-self/schedstat")
-        .ok()?
-        .split_whitespace()
-        .next()?
-        .parse()
-        .ok()
+    std::fs::read_to_string("/proc/thread-self/schedstat").ok()?.split_whitespace().next()?.parse().ok()
 }
 
 /// Reports the wall-clock median (common harness) and, on a shared machine
@@ -90,4 +85,3 @@ pub fn panel_stl(nx: usize, ny: usize) -> Vec<u8> {
     }
     out
 }
-

@@ -162,7 +162,8 @@ fn read_cell(file: &Option<PathBuf>) -> Result<mft::robot::cell::Cell, String> {
 }
 
 fn parse_six(s: &str) -> Result<Vec6, String> {
-    let v: Vec<f64> = s.split(',').map(|x| x.trim().parse::<f64>().map_err(|e| format!("{x:?}: {e}"))).collect::<Result<_, _>>()?;
+    let v: Vec<f64> =
+        s.split(',').map(|x| x.trim().parse::<f64>().map_err(|e| format!("{x:?}: {e}"))).collect::<Result<_, _>>()?;
     v.try_into().map_err(|v: Vec<f64>| format!("need 6 comma-separated numbers, got {}", v.len()))
 }
 
@@ -210,7 +211,11 @@ fn serve(a: Serve) -> Result<(), String> {
     cfg.cell = read_cell(&a.cell)?;
     cfg.max_message_bytes = a.max_message_mb.max(1) << 20;
     cfg.telemetry_hz = a.telemetry_hz;
-    let rt = tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build().map_err(|e| e.to_string())?;
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .build()
+        .map_err(|e| e.to_string())?;
     rt.block_on(async move {
         let bridge = Bridge::start(cfg).await.map_err(|e| e.to_string())?;
         println!("mft-bridge {}", env!("CARGO_PKG_VERSION"));
@@ -246,7 +251,10 @@ fn run_sim(a: Sim) -> Result<(), String> {
     }
     let stop = std::sync::atomic::AtomicBool::new(false);
     let r = sim::run(&cfg, &stop).map_err(|e| e.to_string())?;
-    println!("sent {} telegrams, {} answered, {} late, {} lost, {} simulator overruns, realtime {}", r.sent, r.answered, r.late, r.lost, r.overruns, r.realtime);
+    println!(
+        "sent {} telegrams, {} answered, {} late, {} lost, {} simulator overruns, realtime {}",
+        r.sent, r.answered, r.late, r.lost, r.overruns, r.realtime
+    );
     if let Some((med, p99, max)) = r.latency_summary() {
         println!("answer latency: median {med} µs, p99 {p99} µs, max {max} µs");
     }

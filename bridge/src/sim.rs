@@ -134,7 +134,10 @@ impl Rng {
 pub fn run(cfg: &SimConfig, stop: &AtomicBool) -> Result<SimReport, SimError> {
     let socket = UdpSocket::bind(cfg.bind)?;
     enable_stamps(&socket);
-    let mut report = SimReport { realtime: cfg.rt_priority.is_some_and(|p| crate::realtime::promote_current_thread(p).is_ok()), ..Default::default() };
+    let mut report = SimReport {
+        realtime: cfg.rt_priority.is_some_and(|p| crate::realtime::promote_current_thread(p).is_ok()),
+        ..Default::default()
+    };
     let cycle = Duration::from_micros(u64::from(cfg.cycle_ms) * 1000);
     let mut rng = Rng(cfg.seed.max(1));
     let model = cfg.cell.as_ref().map(crate::correction::AKorr::from_cell).transpose()?;
@@ -203,7 +206,8 @@ pub fn run(cfg: &SimConfig, stop: &AtomicBool) -> Result<SimReport, SimError> {
             report.trace.push(SimSample { ipoc, pose, late: answer.is_none() });
         }
         if report.late > cfg.max_late {
-            report.stopped = Some(format!("RSI stopped: {} late answers, over the limit {}", report.late, cfg.max_late));
+            report.stopped =
+                Some(format!("RSI stopped: {} late answers, over the limit {}", report.late, cfg.max_late));
         }
         if report.stopped.is_some() {
             break;
@@ -223,7 +227,13 @@ pub fn run(cfg: &SimConfig, stop: &AtomicBool) -> Result<SimReport, SimError> {
 /// time by the kernel's arrival stamp, so a late wake-up of the simulator
 /// itself is not blamed on the bridge. Returns the correction, the Stop
 /// flag and the arrival time.
-fn receive(socket: &UdpSocket, buf: &mut [u8], ipoc: u64, sent: Stamp, cycle: Duration) -> Option<(Vec6, Option<Vec6>, bool, Stamp)> {
+fn receive(
+    socket: &UdpSocket,
+    buf: &mut [u8],
+    ipoc: u64,
+    sent: Stamp,
+    cycle: Duration,
+) -> Option<(Vec6, Option<Vec6>, bool, Stamp)> {
     let deadline = sent.plus(cycle);
     loop {
         let left = deadline.minus(Stamp::now());

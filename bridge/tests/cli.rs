@@ -74,7 +74,10 @@ fn bad_options_are_one_line_errors() {
     assert_eq!(err.trim(), "mft-bridge: --cycle-ms must be 4 or 12, got 5");
     let out = Command::new(BIN).args(["--max-acc=0", "--port", "0", "--rsi-port", "0"]).output().unwrap();
     assert!(String::from_utf8_lossy(&out.stderr).contains("limit max-acc must be a positive number"));
-    let out = Command::new(BIN).args(["--correction", "akorr", "--cell", "/nonexistent.json", "--port", "0"]).output().unwrap();
+    let out = Command::new(BIN)
+        .args(["--correction", "akorr", "--cell", "/nonexistent.json", "--port", "0"])
+        .output()
+        .unwrap();
     assert!(String::from_utf8_lossy(&out.stderr).contains("cell file /nonexistent.json"));
     let out = Command::new(BIN).args(["sim", "--start", "1,2,3"]).output().unwrap();
     assert!(String::from_utf8_lossy(&out.stderr).contains("need 6 comma-separated numbers"));
@@ -90,7 +93,9 @@ async fn serves_the_built_page_on_the_same_origin() {
     let b = common::bridge_with(|c| c.www = Some(dir.clone())).await;
     for (path, want) in [("/", "<title>MFT planner</title>"), ("/assets/app.js", "console.log(1)")] {
         let mut s = tokio::net::TcpStream::connect(b.http_addr).await.unwrap();
-        s.write_all(format!("GET {path} HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n").as_bytes()).await.unwrap();
+        s.write_all(format!("GET {path} HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n").as_bytes())
+            .await
+            .unwrap();
         let mut body = String::new();
         s.read_to_string(&mut body).await.unwrap();
         assert!(body.starts_with("HTTP/1.1 200"), "{body}");

@@ -41,7 +41,9 @@ async fn ten_thousand_cycles_under_load_on_time_and_never_late() {
     let report = tokio::task::spawn_blocking(move || sim.join().expect("sim thread")).await.unwrap().expect("sim runs");
     let t = b.telemetry();
     let (stall_us, stalls) = canary.finish();
-    eprintln!("load test: machine canary (SCHED_FIFO 80, 1 ms sleeps): worst wake-up delay {stall_us} µs, {stalls} over 4 ms");
+    eprintln!(
+        "load test: machine canary (SCHED_FIFO 80, 1 ms sleeps): worst wake-up delay {stall_us} µs, {stalls} over 4 ms"
+    );
     eprintln!(
         "load test: bridge: telegram waiting for the RSI thread max {} µs; read to answer ready max {} µs; read to answer sent max {} µs",
         t.rsi.wakeup_us_max, t.rsi.compute_us_max, t.rsi.answer_us_max

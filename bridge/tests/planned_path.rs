@@ -22,7 +22,8 @@ fn winglet_raster_from_the_planner_keeps_the_bridge_limits() {
     // The fastest scan the bridge's speed limit (KUKA T1, 250 mm/s) allows,
     // with 4 % left for the interpolation between poses.
     let motion = MotionParams { speed: 0.96 * cfg.limits.v_lin, ..MotionParams::default() };
-    let program = plan_program(&path, Some(&part.mesh), &Cell::default_cell(), &motion, &ConfigParams::default()).unwrap();
+    let program =
+        plan_program(&path, Some(&part.mesh), &Cell::default_cell(), &motion, &ConfigParams::default()).unwrap();
     // As the page sends it: JSON, then the bridge's reading of it.
     let json = serde_json::to_string(&program.toolpath()).unwrap();
     let toolpath: Toolpath = serde_json::from_str(&json).unwrap();
@@ -31,8 +32,6 @@ fn winglet_raster_from_the_planner_keeps_the_bridge_limits() {
         panic!("the bridge refuses the planned raster ({} poses, {:.1} s): {e}", tr.len(), tr.duration());
     }
     // The check is not vacuous: the same poses twice as fast are refused.
-    let fast = Toolpath {
-        poses: toolpath.poses.iter().map(|p| mft::path::Pose { t: 0.5 * p.t, ..*p }).collect(),
-    };
+    let fast = Toolpath { poses: toolpath.poses.iter().map(|p| mft::path::Pose { t: 0.5 * p.t, ..*p }).collect() };
     assert!(Trajectory::from_toolpath(&fast).unwrap().check_limits(&cfg.limits, cfg.dt).is_err());
 }

@@ -96,7 +96,11 @@ async fn refuses_other_origins_missing_tokens_and_foreign_hosts() {
     assert_eq!(status(connect(&b, Some(&own), Some(&wrong)).await), 401);
     assert_eq!(status(connect(&b, None, None).await), 401);
     // DNS rebinding: a page served from evil.example resolving to 127.0.0.1.
-    let mut req = tungstenite::client::IntoClientRequest::into_client_request(format!("ws://{}/ws?token={}", b.http_addr, b.token)).unwrap();
+    let mut req = tungstenite::client::IntoClientRequest::into_client_request(format!(
+        "ws://{}/ws?token={}",
+        b.http_addr, b.token
+    ))
+    .unwrap();
     req.headers_mut().insert("Host", "evil.example".parse().unwrap());
     assert_eq!(status(tokio_tungstenite::connect_async(req).await.map(|x| x.0)), 403);
     // The page's own origin, an added origin, and a local program without Origin.

@@ -72,28 +72,13 @@ pub fn term_count(order: usize) -> usize {
 pub fn fit_height(points: &[DVec3], order: usize, axis: HeightAxis) -> Result<HeightFit, BaselineError> {
     let terms = legendre_terms(order);
     if points.len() < terms.len() {
-        return Err(BaselineError::TooFewPoints {
-            order,
-            terms: terms.len(),
-            points: points.len(),
-        });
+        return Err(BaselineError::TooFewPoints { order, terms: terms.len(), points: points.len() });
     }
     if points.iter().any(|p| !p.is_finite()) {
-        return Err(BaselineError::Parameter {
-            field: "points",
-            reason: "a point is not finite".into(),
-        });
+        return Err(BaselineError::Parameter { field: "points", reason: "a point is not finite".into() });
     }
     let (centre, half) = domain_scale(points, axis)?;
-    let mut fit = HeightFit {
-        order,
-        axis,
-        centre,
-        half,
-        terms,
-        coefficients: Vec::new(),
-        conditioning: 1.0,
-    };
+    let mut fit = HeightFit { order, axis, centre, half, terms, coefficients: Vec::new(), conditioning: 1.0 };
     let a = fill_design(&fit, points, DMatrix::zeros(points.len(), fit.terms.len()));
     let b = DVector::from_iterator(points.len(), points.iter().map(|p| axis.split(*p).2));
     let (coefficients, conditioning) = least_squares_qr(a, b)?;
@@ -104,9 +89,7 @@ pub fn fit_height(points: &[DVec3], order: usize, axis: HeightAxis) -> Result<He
 
 /// All (i, j) with i + j ≤ order, by total degree then by i descending.
 fn legendre_terms(order: usize) -> Vec<(usize, usize)> {
-    (0..=order)
-        .flat_map(|d| (0..=d).rev().map(move |i| (i, d - i)))
-        .collect()
+    (0..=order).flat_map(|d| (0..=d).rev().map(move |i| (i, d - i))).collect()
 }
 
 fn domain_scale(points: &[DVec3], axis: HeightAxis) -> Result<([f64; 2], [f64; 2]), BaselineError> {
@@ -158,9 +141,7 @@ fn least_squares_qr(a: DMatrix<f64>, b: DVector<f64>) -> Result<(Vec<f64>, f64),
     qr.q_tr_mul(&mut qtb);
     let r = qr.r();
     let diag: Vec<f64> = (0..n).map(|i| r[(i, i)].abs()).collect();
-    let (dmin, dmax) = diag
-        .iter()
-        .fold((f64::INFINITY, 0.0f64), |(lo, hi), &d| (lo.min(d), hi.max(d)));
+    let (dmin, dmax) = diag.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &d| (lo.min(d), hi.max(d)));
     if dmin.is_nan() || dmin <= 0.0 {
         return Err(BaselineError::Parameter {
             field: "order",
@@ -168,10 +149,9 @@ fn least_squares_qr(a: DMatrix<f64>, b: DVector<f64>) -> Result<(Vec<f64>, f64),
         });
     }
     let rhs = qtb.rows(0, n).into_owned();
-    let x = r.solve_upper_triangular(&rhs).ok_or(BaselineError::Parameter {
-        field: "order",
-        reason: "singular triangular factor".into(),
-    })?;
+    let x = r
+        .solve_upper_triangular(&rhs)
+        .ok_or(BaselineError::Parameter { field: "order", reason: "singular triangular factor".into() })?;
     Ok((x.iter().copied().collect(), dmax / dmin))
 }
 
@@ -186,11 +166,7 @@ impl HeightFit {
     pub fn height_at(&self, p: DVec3) -> f64 {
         let (mut pu, mut pv) = (Vec::new(), Vec::new());
         self.basis_at(p, &mut pu, &mut pv);
-        self.terms
-            .iter()
-            .zip(&self.coefficients)
-            .map(|(&(i, j), c)| c * pu[i] * pv[j])
-            .sum()
+        self.terms.iter().zip(&self.coefficients).map(|(&(i, j), c)| c * pu[i] * pv[j]).sum()
     }
 
     /// Max error, RMS error and R² of the fit on `points`.
@@ -206,11 +182,7 @@ impl HeightFit {
             max_error = max_error.max(e.abs());
         }
         let r_squared = if ss_tot > 0.0 { 1.0 - ss_res / ss_tot } else { f64::NAN };
-        FitQuality {
-            max_error,
-            rms_error: (ss_res / n).sqrt(),
-            r_squared,
-        }
+        FitQuality { max_error, rms_error: (ss_res / n).sqrt(), r_squared }
     }
 }
 
@@ -277,16 +249,9 @@ mod tests {
         assert_eq!(term_count(4), 15);
         assert!(matches!(
             fit_height(&points, 4, HeightAxis::Z),
-            Err(BaselineError::TooFewPoints {
-                order: 4,
-                terms: 15,
-                points: 10
-            })
+            Err(BaselineError::TooFewPoints { order: 4, terms: 15, points: 10 })
         ));
         let line: Vec<DVec3> = (0..20).map(|i| DVec3::new(i as f64, 5.0, 1.0)).collect();
-        assert!(matches!(
-            fit_height(&line, 1, HeightAxis::Z),
-            Err(BaselineError::DegenerateDomain)
-        ));
+        assert!(matches!(fit_height(&line, 1, HeightAxis::Z), Err(BaselineError::DegenerateDomain)));
     }
 }

@@ -83,11 +83,7 @@ pub fn across_direction(mesh: &Mesh, reference: &[DVec3]) -> Result<DVec3, Basel
     }
     let across = across.normalize();
     let middle = reference.iter().copied().sum::<DVec3>() / reference.len() as f64;
-    Ok(if (centre - middle).dot(across) < 0.0 {
-        -across
-    } else {
-        across
-    })
+    Ok(if (centre - middle).dot(across) < 0.0 { -across } else { across })
 }
 
 /// Slices `mesh` with planes `n·x = c0 + first + k·step`, k = 0, 1, ...
@@ -123,8 +119,7 @@ pub fn slice_raster(mesh: &Mesh, reference: &[DVec3], params: &SlicerParams) -> 
     let first = params.first.unwrap_or(step / 2.0);
     if !(first.is_finite() && first >= 0.0) {
         return Err(BaselineError::Parameter {
-            field: "first",
-            reason: format!("must be a length ≥ 0, got {first}"),
+            field: "first", reason: format!("must be a length ≥ 0, got {first}")
         });
     }
     let n = match params.direction {
@@ -155,11 +150,7 @@ pub fn slice_raster(mesh: &Mesh, reference: &[DVec3], params: &SlicerParams) -> 
         let mut segments = slice_plane(mesh, n, c);
         orient_along(&mut segments, travel);
         if !segments.is_empty() {
-            passes.push(Pass {
-                kind: None,
-                index: passes.len(),
-                segments,
-            });
+            passes.push(Pass { kind: None, index: passes.len(), segments });
         }
         k += 1;
     }
@@ -167,9 +158,7 @@ pub fn slice_raster(mesh: &Mesh, reference: &[DVec3], params: &SlicerParams) -> 
 }
 
 fn used_vertices(mesh: &Mesh) -> impl Iterator<Item = DVec3> + '_ {
-    mesh.triangles
-        .iter()
-        .flat_map(|t| t.iter().map(|&v| mesh.positions[v as usize]))
+    mesh.triangles.iter().flat_map(|t| t.iter().map(|&v| mesh.positions[v as usize]))
 }
 
 /// Travel direction along the planes: the way the reference runs (its
@@ -184,11 +173,7 @@ fn travel_direction(mesh: &Mesh, reference: &[DVec3], n: DVec3) -> Result<DVec3,
         }
     }
     let t = best_fit_normal(mesh)?.cross(n);
-    Ok(if t.length() > 1e-9 {
-        t.normalize()
-    } else {
-        n.any_orthonormal_vector()
-    })
+    Ok(if t.length() > 1e-9 { t.normalize() } else { n.any_orthonormal_vector() })
 }
 
 /// Turns every open polyline to run along `travel` and sorts them by where they start.
@@ -213,9 +198,7 @@ pub fn slice_plane(mesh: &Mesh, n: DVec3, c: f64) -> Vec<Segment> {
         let t = mesh.triangles[f];
         side[t[k] as usize] != side[t[(k + 1) % 3] as usize]
     };
-    let cut_faces: Vec<usize> = (0..mesh.face_count())
-        .filter(|&f| (0..3).any(|k| crossed(f, k)))
-        .collect();
+    let cut_faces: Vec<usize> = (0..mesh.face_count()).filter(|&f| (0..3).any(|k| crossed(f, k))).collect();
     let mut visited = vec![false; mesh.face_count()];
     let mut polylines = Vec::new();
     // Open polylines start on a crossed boundary edge.
@@ -253,9 +236,7 @@ fn walk_section(
         visited[f] = true;
         let last = points.last_mut().expect("walk starts with a point");
         (last.face, last.n) = (f as u32, mesh.normals[f]);
-        let k_out = (0..3)
-            .find(|&j| j != k && crossed(f, j))
-            .expect("a cut face has two crossed edges");
+        let k_out = (0..3).find(|&j| j != k && crossed(f, j)).expect("a cut face has two crossed edges");
         let mut q = section_point(mesh, n, c, f, k_out);
         q.face = f as u32;
         q.n = mesh.normals[f];
@@ -281,18 +262,13 @@ fn section_point(mesh: &Mesh, n: DVec3, c: f64, f: usize, k: usize) -> PathPoint
     let (a, b) = (mesh.positions[i], mesh.positions[j]);
     let (da, db) = (n.dot(a) - c, n.dot(b) - c);
     let s = if da == db { 0.5 } else { da / (da - db) };
-    PathPoint {
-        p: a + (b - a) * s,
-        n: mesh.normals[f],
-        face: f as u32,
-    }
+    PathPoint { p: a + (b - a) * s, n: mesh.normals[f], face: f as u32 }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::plan::metrics::{closest_point_on_triangle, MeshIndex};
-
 
     #[test]
     fn plane_section_points_lie_on_their_triangles() {
@@ -308,21 +284,14 @@ mod tests {
         // The section runs from the edge y = 0 to the edge y = 200.
         let pts = &segments[0].points;
         let ys = [pts[0].p.y, pts[pts.len() - 1].p.y];
-        assert!(
-            ys.contains(&0.0) && ys.iter().any(|y| (y - 200.0).abs() < 1e-9),
-            "{ys:?}"
-        );
+        assert!(ys.contains(&0.0) && ys.iter().any(|y| (y - 200.0).abs() < 1e-9), "{ys:?}");
     }
 
     #[test]
     fn flat_plate_raster_has_step_spacing() {
         let mesh = Mesh::from_grid(17, 9, |u, v| DVec3::new(400.0 * u, 300.0 * v, 0.0));
         let reference = [DVec3::new(0.0, 0.0, 0.0), DVec3::new(400.0, 0.0, 0.0)];
-        let params = SlicerParams {
-            step: 30.0,
-            first: None,
-            direction: None,
-        };
+        let params = SlicerParams { step: 30.0, first: None, direction: None };
         let passes = slice_raster(&mesh, &reference, &params).unwrap();
         // Planes y = 15, 45, ..., 285.
         assert_eq!(passes.len(), 10);
@@ -332,40 +301,18 @@ mod tests {
             }
         }
         let index = MeshIndex::new(&mesh);
-        assert!(passes
-            .iter()
-            .flat_map(|p| &p.segments)
-            .flat_map(|s| &s.points)
-            .all(|q| index.distance(q.p) < 1e-9));
+        assert!(passes.iter().flat_map(|p| &p.segments).flat_map(|s| &s.points).all(|q| index.distance(q.p) < 1e-9));
     }
 
     #[test]
     fn rejects_bad_parameters() {
         let mesh = Mesh::from_grid(2, 2, |u, v| DVec3::new(u, v, 0.0));
         let r = [DVec3::ZERO, DVec3::X];
-        let bad_step = SlicerParams {
-            step: 0.0,
-            first: None,
-            direction: None,
-        };
-        assert!(matches!(
-            slice_raster(&mesh, &r, &bad_step),
-            Err(BaselineError::Parameter { field: "step", .. })
-        ));
-        let bad_dir = SlicerParams {
-            step: 1.0,
-            first: None,
-            direction: Some(DVec3::ZERO),
-        };
-        assert!(matches!(
-            slice_raster(&mesh, &r, &bad_dir),
-            Err(BaselineError::Parameter { field: "direction", .. })
-        ));
-        let no_ref = SlicerParams {
-            step: 1.0,
-            first: None,
-            direction: None,
-        };
+        let bad_step = SlicerParams { step: 0.0, first: None, direction: None };
+        assert!(matches!(slice_raster(&mesh, &r, &bad_step), Err(BaselineError::Parameter { field: "step", .. })));
+        let bad_dir = SlicerParams { step: 1.0, first: None, direction: Some(DVec3::ZERO) };
+        assert!(matches!(slice_raster(&mesh, &r, &bad_dir), Err(BaselineError::Parameter { field: "direction", .. })));
+        let no_ref = SlicerParams { step: 1.0, first: None, direction: None };
         assert!(matches!(
             slice_raster(&mesh, &[DVec3::X], &no_ref),
             Err(BaselineError::Parameter { field: "reference", .. })

@@ -64,7 +64,8 @@ pub fn write_krl(program: &RobotProgram, opts: &KrlOptions) -> Result<Vec<KrlFil
         return Err(KrlError::BadCdis(opts.cdis));
     }
     let rest = &program.poses[1..];
-    let chunks: Vec<&[ProgramPose]> = if rest.len() > opts.max_lines { rest.chunks(opts.max_lines).collect() } else { vec![rest] };
+    let chunks: Vec<&[ProgramPose]> =
+        if rest.len() > opts.max_lines { rest.chunks(opts.max_lines).collect() } else { vec![rest] };
     let split = chunks.len() > 1;
     let module_name = |k: usize| format!("{}_{:02}", opts.name, k + 1);
     validate_name(&opts.name)?;
@@ -116,7 +117,8 @@ pub fn validate_name(name: &str) -> Result<(), KrlError> {
     if !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
         return bad("may hold only letters, digits and _");
     }
-    const KEYWORDS: &[&str] = &["DEF", "END", "DEFDAT", "ENDDAT", "PTP", "LIN", "CIRC", "IF", "FOR", "LOOP", "WHILE", "GLOBAL", "PUBLIC"];
+    const KEYWORDS: &[&str] =
+        &["DEF", "END", "DEFDAT", "ENDDAT", "PTP", "LIN", "CIRC", "IF", "FOR", "LOOP", "WHILE", "GLOBAL", "PUBLIC"];
     if KEYWORDS.iter().any(|k| k.eq_ignore_ascii_case(name)) {
         return bad("is a KRL keyword");
     }

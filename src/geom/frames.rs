@@ -165,12 +165,7 @@ mod tests {
 
     #[test]
     fn abc_round_trips_including_gimbal_lock() {
-        let cases = [
-            [10.0, 20.0, 30.0],
-            [-170.0, 5.0, 179.0],
-            [0.0, 89.999, -45.0],
-            [120.0, -60.0, 0.5],
-        ];
+        let cases = [[10.0, 20.0, 30.0], [-170.0, 5.0, 179.0], [0.0, 89.999, -45.0], [120.0, -60.0, 0.5]];
         for abc in cases {
             let r = matrix_from_abc(abc);
             let back = abc_from_matrix(&r);

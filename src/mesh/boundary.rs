@@ -146,9 +146,7 @@ fn next_boundary_half_edge(mesh: &Mesh, h: usize) -> usize {
 
 fn closed_length(mesh: &Mesh, vertices: &[u32]) -> f64 {
     let n = vertices.len();
-    (0..n)
-        .map(|i| mesh.positions[vertices[i] as usize].distance(mesh.positions[vertices[(i + 1) % n] as usize]))
-        .sum()
+    (0..n).map(|i| mesh.positions[vertices[i] as usize].distance(mesh.positions[vertices[(i + 1) % n] as usize])).sum()
 }
 
 /// The loop enclosing the most area when projected along the mean normal:

@@ -150,7 +150,8 @@ mod tests {
     /// A closed rectangle polyline w x h with points every `step`, plus noise.
     fn rectangle(w: f64, h: f64, step: f64, noise: f64) -> Vec<DVec3> {
         let mut pts = Vec::new();
-        let corners = [DVec3::new(0.0, 0.0, 0.0), DVec3::new(w, 0.0, 0.0), DVec3::new(w, h, 0.0), DVec3::new(0.0, h, 0.0)];
+        let corners =
+            [DVec3::new(0.0, 0.0, 0.0), DVec3::new(w, 0.0, 0.0), DVec3::new(w, h, 0.0), DVec3::new(0.0, h, 0.0)];
         let mut k = 0u64;
         for i in 0..4 {
             let (a, b) = (corners[i], corners[(i + 1) % 4]);

@@ -28,15 +28,8 @@ pub enum MeshError {
     #[error("{file}: NaN or infinite coordinate at {at}")]
     NonFinite { file: String, at: String },
     /// A face refers to a vertex the file does not have.
-    #[error(
-        "{file}: vertex index {index} at {at} is out of range (the file has {vertices} vertices)"
-    )]
-    IndexOutOfRange {
-        file: String,
-        at: String,
-        index: i64,
-        vertices: usize,
-    },
+    #[error("{file}: vertex index {index} at {at} is out of range (the file has {vertices} vertices)")]
+    IndexOutOfRange { file: String, at: String, index: i64, vertices: usize },
     /// Neither the extension nor the content says STL, PLY or OBJ.
     #[error("{file}: unknown mesh format: {reason}")]
     UnknownFormat { file: String, reason: String },

@@ -6,6 +6,7 @@
 
 use super::boundary::{trace_loops, Boundary};
 use super::edges::{split_into_edges, CornerOptions};
+use super::fast_hash::FastBuild;
 use super::import::{self, RawMesh};
 use super::orient::orient;
 use super::split::split_fans;
@@ -14,7 +15,6 @@ use super::weld::weld;
 use super::{bounding_box, face_normal, Mesh, MeshError, Part, ToolSide};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
-use super::fast_hash::FastBuild;
 use std::collections::HashSet;
 
 /// The length unit of a mesh file.
@@ -122,8 +122,7 @@ pub fn from_raw(raw: RawMesh, name: &str, options: &LoadOptions) -> Result<Part,
         ));
     }
     let positions = welded.positions;
-    let welded_triangles: Vec<[u32; 3]> =
-        raw.triangles.iter().map(|t| t.map(|v| welded.remap[v as usize])).collect();
+    let welded_triangles: Vec<[u32; 3]> = raw.triangles.iter().map(|t| t.map(|v| welded.remap[v as usize])).collect();
     let mut triangles = drop_degenerate(&positions, &welded_triangles, options.weld_tolerance, &mut repairs);
     // Degenerate facets often lie on real edges, making them non-manifold;
     // count those too, so the report says what the file had.
@@ -206,7 +205,10 @@ fn validate(o: &LoadOptions) -> Result<(), MeshError> {
         return bad("weld_tolerance", format!("must be a positive length in mm, got {}", o.weld_tolerance));
     }
     if !(o.corner_stretch.is_finite() && o.corner_stretch > 0.0 && o.corner_stretch < 0.5) {
-        return bad("corner_stretch", format!("must be a fraction of the loop length in (0, 0.5), got {}", o.corner_stretch));
+        return bad(
+            "corner_stretch",
+            format!("must be a fraction of the loop length in (0, 0.5), got {}", o.corner_stretch),
+        );
     }
     if !(o.corner_angle.is_finite() && o.corner_angle > 0.0 && o.corner_angle < 180.0) {
         return bad("corner_angle", format!("must be in (0, 180) degrees, got {}", o.corner_angle));
@@ -241,7 +243,12 @@ fn triangle_area(positions: &[DVec3], t: &[u32; 3]) -> f64 {
 
 /// Drops facets with a repeated vertex or no area (thinner than a
 /// thousandth of the weld tolerance).
-fn drop_degenerate(positions: &[DVec3], triangles: &[[u32; 3]], tolerance: f64, repairs: &mut Vec<String>) -> Vec<[u32; 3]> {
+fn drop_degenerate(
+    positions: &[DVec3],
+    triangles: &[[u32; 3]],
+    tolerance: f64,
+    repairs: &mut Vec<String>,
+) -> Vec<[u32; 3]> {
     let mut degenerate = 0;
     let mut kept = Vec::with_capacity(triangles.len());
     for &t in triangles {
@@ -337,14 +344,24 @@ fn compact(positions: Vec<DVec3>, triangles: &mut [[u32; 3]]) -> Vec<DVec3> {
 
 /// Whether the kept faces, wound as `flip` says, have their mean normal
 /// pointing away from the named tool side (so all must be reversed).
-fn faces_away_from(positions: &[DVec3], triangles: &[[u32; 3]], faces: &[usize], flip: &[bool], side: ToolSide) -> bool {
+fn faces_away_from(
+    positions: &[DVec3],
+    triangles: &[[u32; 3]],
+    faces: &[usize],
+    flip: &[bool],
+    side: ToolSide,
+) -> bool {
     let ToolSide::Toward(direction) = side else { return false };
     let mean: DVec3 = faces
         .iter()
         .map(|&f| {
             let [a, b, c] = triangles[f].map(|v| positions[v as usize]);
             let n = (b - a).cross(c - a);
-            if flip[f] { -n } else { n }
+            if flip[f] {
+                -n
+            } else {
+                n
+            }
         })
         .sum();
     mean.dot(direction) < 0.0
@@ -354,7 +371,13 @@ fn faces_away_from(positions: &[DVec3], triangles: &[[u32; 3]], faces: &[usize],
 /// says, with each half-edge's twin carried over from `partner`. Flipping
 /// [a, b, c] to [a, c, b] reverses its edges: old edge k becomes new edge
 /// 2 - k.
-fn assemble(triangles: Vec<[u32; 3]>, partner: Vec<u32>, faces: &[usize], flip: &[bool], flip_all: bool) -> (Vec<[u32; 3]>, Vec<u32>) {
+fn assemble(
+    triangles: Vec<[u32; 3]>,
+    partner: Vec<u32>,
+    faces: &[usize],
+    flip: &[bool],
+    flip_all: bool,
+) -> (Vec<[u32; 3]>, Vec<u32>) {
     let unchanged = faces.len() == triangles.len() && !flip_all && !flip.iter().any(|&f| f);
     if unchanged {
         return (triangles, partner); // the common case: one clean component
@@ -420,7 +443,15 @@ mod tests {
     /// a coordinate that overflowed the weld grid's cell arithmetic).
     #[test]
     fn the_fuzzer_s_weld_overflow_input_is_an_error() {
-        let bytes: &[u8] = &[115, 111, 108, 105, 100, 32, 109, 97, 100, 101, 32, 98, 121, 32, 67, 65, 68, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 128, 63, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 128, 63, 0, 101, 108, 101, 109, 101, 110, 116, 0, 0, 0, 0, 0, 0, 128, 63, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 128, 63, 0, 0, 128, 63, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 128, 63, 0, 0, 128, 63, 0, 0, 0, 63, 0, 0, 0, 0, 0, 0, 128, 63, 0, 0, 0, 0, 0, 0];
+        let bytes: &[u8] = &[
+            115, 111, 108, 105, 100, 32, 109, 97, 100, 101, 32, 98, 121, 32, 67, 65, 68, 32, 32, 32, 32, 32, 32, 32,
+            32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32,
+            32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32, 32,
+            32, 32, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 128, 63, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 128,
+            63, 0, 101, 108, 101, 109, 101, 110, 116, 0, 0, 0, 0, 0, 0, 128, 63, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+            0, 0, 0, 128, 63, 0, 0, 128, 63, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 128, 63, 0, 0, 128, 63, 0, 0, 0, 63, 0, 0,
+            0, 0, 0, 0, 128, 63, 0, 0, 0, 0, 0, 0,
+        ];
         let err = load_bytes(bytes, "fuzz-input", &LoadOptions::default()).unwrap_err();
         assert!(err.to_string().contains("fuzz-input"), "{err}");
     }

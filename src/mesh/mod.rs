@@ -12,8 +12,8 @@ mod fast_hash;
 pub mod import;
 mod load;
 mod orient;
-mod split;
 pub mod smooth;
+mod split;
 mod weld;
 
 pub use load::{from_raw, load_bytes, load_file, Component, LoadOptions, Units};

@@ -82,7 +82,11 @@ impl Smooth {
                 let (na, nb) = (normals[u as usize], normals[w as usize]);
                 let h = 0.5 * (b - a).dot(nb - na);
                 let crease = !sheet[u as usize] || !sheet[w as usize] || na.dot(nb) < COS_CREASE;
-                if crease || h.abs() < 4.0 * FLAT { 0.0 } else { h as f32 }
+                if crease || h.abs() < 4.0 * FLAT {
+                    0.0
+                } else {
+                    h as f32
+                }
             })
             .collect();
         let turns = mesh
@@ -121,8 +125,13 @@ pub fn fitted_vertex_normals(mesh: &Mesh) -> (Vec<DVec3>, Vec<bool>) {
             let points = || near.iter().map(|&u| mesh.positions[u as usize]);
             let Some(fit) = quadric_normal(p, n0, points()) else { return (n0, false) };
             // Far from the frame's axis the graph is steep: fit again in the new frame.
-            let (n, residual) = if fit.0.dot(n0) < COS_REFIT { quadric_normal(p, fit.0, points()).unwrap_or(fit) } else { fit };
-            if n.dot(n0) >= COS_MAX_TILT { (n, residual <= CREASE_RESIDUAL) } else { (n0, false) }
+            let (n, residual) =
+                if fit.0.dot(n0) < COS_REFIT { quadric_normal(p, fit.0, points()).unwrap_or(fit) } else { fit };
+            if n.dot(n0) >= COS_MAX_TILT {
+                (n, residual <= CREASE_RESIDUAL)
+            } else {
+                (n0, false)
+            }
         })
         .unzip()
 }
@@ -170,7 +179,11 @@ fn quadric_normal(p: DVec3, n0: DVec3, points: impl Iterator<Item = DVec3>) -> O
         return None;
     }
     let n = (n0 - e1 * c[3] - e2 * c[4]).normalize();
-    let off2: f64 = local.iter().map(|q| (q.x / scale, q.y / scale, q.z / scale)).map(|(x, y, z)| (z - (c[0] * x * x + c[1] * x * y + c[2] * y * y + c[3] * x + c[4] * y)).powi(2)).sum();
+    let off2: f64 = local
+        .iter()
+        .map(|q| (q.x / scale, q.y / scale, q.z / scale))
+        .map(|(x, y, z)| (z - (c[0] * x * x + c[1] * x * y + c[2] * y * y + c[3] * x + c[4] * y)).powi(2))
+        .sum();
     Some((n, (off2 / local.len() as f64).sqrt()))
 }
 
@@ -206,7 +219,13 @@ impl Fans {
                 fill[v as usize] += 1;
             }
         }
-        Fans { start, faces, taken: vec![(u32::MAX, 0); n], facet_taken: vec![u32::MAX; mesh.face_count()], queue: Vec::new() }
+        Fans {
+            start,
+            faces,
+            taken: vec![(u32::MAX, 0); n],
+            facet_taken: vec![u32::MAX; mesh.face_count()],
+            queue: Vec::new(),
+        }
     }
 
     /// Appends to `out` the vertices (not `v`) of the facets around `v` and
@@ -237,7 +256,9 @@ impl Fans {
                         continue;
                     }
                     let g = o as usize / 3;
-                    let touches = mesh.triangles[g].iter().any(|&u| self.taken[u as usize].0 == mark && self.taken[u as usize].1 <= ring);
+                    let touches = mesh.triangles[g]
+                        .iter()
+                        .any(|&u| self.taken[u as usize].0 == mark && self.taken[u as usize].1 <= ring);
                     if self.facet_taken[g] != mark && touches {
                         self.facet_taken[g] = mark;
                         self.queue.push(g as u32);
@@ -275,7 +296,9 @@ mod tests {
         let (fitted, sheet) = fitted_vertex_normals(&mesh);
         assert!(sheet.iter().all(|&s| s), "a sphere is one smooth sheet");
         let averaged = angle_weighted_normals(&mesh);
-        let worst = |normals: &[DVec3]| mesh.positions.iter().zip(normals).map(|(p, n)| p.normalize().angle_between(*n)).fold(0.0, f64::max);
+        let worst = |normals: &[DVec3]| {
+            mesh.positions.iter().zip(normals).map(|(p, n)| p.normalize().angle_between(*n)).fold(0.0, f64::max)
+        };
         assert!(worst(&fitted) < 0.5f64.to_radians(), "fitted: {}°", worst(&fitted).to_degrees());
         assert!(worst(&averaged) > 2.0f64.to_radians(), "averaged: {}°", worst(&averaged).to_degrees());
     }

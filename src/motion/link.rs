@@ -105,7 +105,14 @@ fn scan_portions(path: &Path, params: &MotionParams) -> Result<Vec<(Portion, usi
 
 /// The link from `a` to `b`: straight if that is clear (and not `force`d
 /// up), else lifted by 1, 2, 4, 8 × retract. `None` if all cut.
-fn connect(a: &Waypoint, b: &Waypoint, force: bool, obstacle: &Obstacle, clearance: f64, params: &MotionParams) -> Option<Portion> {
+fn connect(
+    a: &Waypoint,
+    b: &Waypoint,
+    force: bool,
+    obstacle: &Obstacle,
+    clearance: f64,
+    params: &MotionParams,
+) -> Option<Portion> {
     let (na, nb) = (-a.r.z_axis, -b.r.z_axis);
     let lifts = [0.0, 1.0, 2.0, 4.0, 8.0].map(|k| k * params.retract);
     for &h in lifts.iter().skip(force as usize) {
@@ -144,7 +151,13 @@ fn sample(a: &Waypoint, b: &Waypoint, corners: &[DVec3], spacing: f64) -> Vec<Wa
         for i in 1..=steps {
             let f = i as f64 / steps as f64;
             let u = if !lifted { f } else { [0.0, f, 1.0][c] };
-            let r = if u == 0.0 { a.r } else if u == 1.0 { b.r } else { DMat3::from_quat(qa.slerp(qb, u)) };
+            let r = if u == 0.0 {
+                a.r
+            } else if u == 1.0 {
+                b.r
+            } else {
+                DMat3::from_quat(qa.slerp(qb, u))
+            };
             out.push(Waypoint { p: w[0].lerp(w[1], f), r, source: None });
         }
     }
@@ -159,7 +172,10 @@ enum Obstacle<'a> {
     Mesh(&'a Mesh),
     /// Points with normals; a sample below the tangent plane of a point
     /// within `reach` counts as inside the part.
-    Points { pts: Vec<(DVec3, DVec3)>, reach: f64 },
+    Points {
+        pts: Vec<(DVec3, DVec3)>,
+        reach: f64,
+    },
 }
 
 impl Obstacle<'_> {

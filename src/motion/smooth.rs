@@ -66,7 +66,8 @@ mod tests {
         }
         // A circle of radius 100: the normals turn steadily; smoothing over
         // 10 mm keeps each within a small fraction of a degree (interior points).
-        let ps: Vec<DVec3> = (0..60).map(|i| DVec3::new((i as f64 * 0.02).sin(), 0.0, (i as f64 * 0.02).cos()) * 100.0).collect();
+        let ps: Vec<DVec3> =
+            (0..60).map(|i| DVec3::new((i as f64 * 0.02).sin(), 0.0, (i as f64 * 0.02).cos()) * 100.0).collect();
         let ns: Vec<DVec3> = ps.iter().map(|p| p.normalize()).collect();
         let sm = smooth_normals(&ps, &ns, 10.0);
         for (a, b) in sm[5..55].iter().zip(&ns[5..55]) {

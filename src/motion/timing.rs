@@ -248,7 +248,9 @@ fn overloaded(t: &[f64], st: &Steps, a: f64, alpha: f64) -> Vec<(usize, f64)> {
                 continue;
             }
             let c = steps[k] / h[k];
-            let peak = (6.0 * c - 4.0 * m[k] - 2.0 * m[k + 1]).length().max((2.0 * m[k] + 4.0 * m[k + 1] - 6.0 * c).length()) / h[k];
+            let peak =
+                (6.0 * c - 4.0 * m[k] - 2.0 * m[k + 1]).length().max((2.0 * m[k] + 4.0 * m[k + 1] - 6.0 * c).length())
+                    / h[k];
             if peak > limit * (1.0 + 1e-9) {
                 out.push((k, limit / peak));
             }

@@ -80,7 +80,11 @@ mod tests {
         // differ by 45° from their neighbours'.
         let mesh = Mesh::from_grid(4, 2, |u, v| {
             let x = 20.0 * u;
-            if x <= 10.0 { DVec3::new(x, 10.0 * v, 0.0) } else { DVec3::new(10.0, 10.0 * v, x - 10.0) }
+            if x <= 10.0 {
+                DVec3::new(x, 10.0 * v, 0.0)
+            } else {
+                DVec3::new(10.0, 10.0 * v, x - 10.0)
+            }
         });
         let smooth = mesh.smooth();
         for f in 0..mesh.face_count() {

@@ -115,7 +115,9 @@ impl Panel {
         let n = self.len();
         match self.lifted.last() {
             None => self.mesh[n - 1].0,
-            Some(&(walked, last)) => self.mesh[0].1.distance(self.mesh[n - 1].1) + (walked - self.lifted[0].1.distance(last)).max(0.0),
+            Some(&(walked, last)) => {
+                self.mesh[0].1.distance(self.mesh[n - 1].1) + (walked - self.lifted[0].1.distance(last)).max(0.0)
+            }
         }
     }
 }
@@ -126,7 +128,14 @@ impl SectionLength {
     pub fn new(start: DVec3, lifted: DVec3, panel: f64) -> SectionLength {
         let mut points = Panel::default();
         points.restart(start, lifted);
-        SectionLength { panel: panel.max(1e-9), closed: 0.0, points, widest2: 0.0, previous: None, spare: Panel::default() }
+        SectionLength {
+            panel: panel.max(1e-9),
+            closed: 0.0,
+            points,
+            widest2: 0.0,
+            previous: None,
+            spare: Panel::default(),
+        }
     }
 
     /// Adds `p`, the next point of the section, `raw` mm of polyline after
@@ -142,9 +151,12 @@ impl SectionLength {
         // once the polyline is 2% longer than the chord (a 60° turn makes it
         // 4.7% longer): a straight-ish section skips the arithmetic.
         let ends = chord2 >= self.panel * self.panel
-            || (chord2 < 0.81 * self.widest2 && self.widest2 >= COME_BACK_WIDTH * COME_BACK_WIDTH * self.panel * self.panel)
+            || (chord2 < 0.81 * self.widest2
+                && self.widest2 >= COME_BACK_WIDTH * COME_BACK_WIDTH * self.panel * self.panel)
             || walked >= 2.0 * self.panel
-            || (chord2 >= 0.25 * self.panel * self.panel && walked * walked >= 1.0404 * chord2 && self.points.length().1);
+            || (chord2 >= 0.25 * self.panel * self.panel
+                && walked * walked >= 1.0404 * chord2
+                && self.points.length().1);
         if ends {
             let before = self.closed;
             self.closed += self.points.length().0;
@@ -281,7 +293,11 @@ fn smoothed(points: &[(f64, DVec3)], chord: f64) -> Option<(DVec3, DVec3, DVec3)
             r[k] += off * (w * xk);
         }
     }
-    let normal = glam::DMat3::from_cols(DVec3::new(m[0], m[1], m[2]), DVec3::new(m[1], m[2], m[3]), DVec3::new(m[2], m[3], m[4]));
+    let normal = glam::DMat3::from_cols(
+        DVec3::new(m[0], m[1], m[2]),
+        DVec3::new(m[1], m[2], m[3]),
+        DVec3::new(m[2], m[3], m[4]),
+    );
     if normal.determinant().abs() <= 1e-9 * m[0].powi(3) {
         return None;
     }

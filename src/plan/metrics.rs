@@ -55,10 +55,7 @@ impl<'a> MeshIndex<'a> {
                 (a.min(b).min(c), a.max(b).max(c))
             })
             .collect();
-        MeshIndex {
-            mesh,
-            tree: Bvh::build(&boxes),
-        }
+        MeshIndex { mesh, tree: Bvh::build(&boxes) }
     }
 
     /// The mesh this index was built on.
@@ -187,12 +184,7 @@ impl Pieces {
         }
         let boxes: Vec<_> = ends.iter().map(|(a, b)| (a.min(*b), a.max(*b))).collect();
         let grid = Grid::build(&boxes, cell, 4 * boxes.len() + 4096);
-        Pieces {
-            ends,
-            open_start,
-            open_end,
-            grid,
-        }
+        Pieces { ends, open_start, open_end, grid }
     }
 
     fn distance(&self, i: usize, p: DVec3) -> f64 {
@@ -247,7 +239,8 @@ pub struct SpacingStats {
 /// A raster's fill and closing passes are left out: each regular pass is
 /// measured against the regular pass before it.
 pub fn spacing_samples(passes: &[Pass], step: f64) -> Vec<SpacingSample> {
-    let regular: Vec<usize> = (0..passes.len()).filter(|&k| passes[k].kind.is_none_or(|kind| kind == PassKind::Regular)).collect();
+    let regular: Vec<usize> =
+        (0..passes.len()).filter(|&k| passes[k].kind.is_none_or(|kind| kind == PassKind::Regular)).collect();
     let mut samples = Vec::new();
     for w in regular.windows(2) {
         let k = w[1];
@@ -259,12 +252,7 @@ pub fn spacing_samples(passes: &[Pass], step: f64) -> Vec<SpacingSample> {
             if previous.closest_is_segment_end(i, q.p) {
                 continue;
             }
-            samples.push(SpacingSample {
-                pass: k,
-                point: q.p,
-                distance: d,
-                error: d - step,
-            });
+            samples.push(SpacingSample { pass: k, point: q.p, distance: d, error: d - step });
         }
     }
     samples
@@ -295,20 +283,14 @@ pub fn spacing_errors(passes: &[Pass], step: f64) -> SpacingStats {
 
 /// Count, max |error|, mean error, mean |error| and worst sample of some samples.
 pub fn spacing_stats(samples: &[SpacingSample]) -> SpacingStats {
-    let mut stats = SpacingStats {
-        count: samples.len(),
-        ..SpacingStats::default()
-    };
+    let mut stats = SpacingStats { count: samples.len(), ..SpacingStats::default() };
     if samples.is_empty() {
         return stats;
     }
     let n = samples.len() as f64;
     stats.mean_error = samples.iter().map(|s| s.error).sum::<f64>() / n;
     stats.mean_abs_error = samples.iter().map(|s| s.error.abs()).sum::<f64>() / n;
-    let worst = samples
-        .iter()
-        .max_by(|a, b| a.error.abs().total_cmp(&b.error.abs()))
-        .copied();
+    let worst = samples.iter().max_by(|a, b| a.error.abs().total_cmp(&b.error.abs())).copied();
     stats.max_abs_error = worst.map_or(0.0, |w| w.error.abs());
     stats.worst = worst;
     stats
@@ -336,9 +318,7 @@ pub fn coverage(mesh: &Mesh, passes: &[Pass], radius: f64) -> f64 {
             let longest = a.distance(b).max(b.distance(c)).max(c.distance(a));
             let n = ((longest / spacing).ceil() as usize).clamp(1, 4096);
             let weight = mesh.face_area(f) / (n * n) as f64;
-            let hits = sub_triangle_centroids(a, b, c, n)
-                .filter(|p| pieces.nearest(*p, radius).is_some())
-                .count();
+            let hits = sub_triangle_centroids(a, b, c, n).filter(|p| pieces.nearest(*p, radius).is_some()).count();
             weight * hits as f64
         })
         .sum();
@@ -377,30 +357,15 @@ mod tests {
         })
     }
 
-
     fn pass(index: usize, pts: impl IntoIterator<Item = DVec3>) -> Pass {
-        let points = pts
-            .into_iter()
-            .map(|p| PathPoint {
-                p,
-                n: DVec3::Z,
-                face: 0,
-            })
-            .collect();
-        Pass {
-            kind: None,
-            index,
-            segments: vec![Segment { points }],
-        }
+        let points = pts.into_iter().map(|p| PathPoint { p, n: DVec3::Z, face: 0 }).collect();
+        Pass { kind: None, index, segments: vec![Segment { points }] }
     }
 
     /// Lines y = c on the plane, from x = 0 to x = w, points `dx` apart.
     fn lines(ys: &[f64], w: f64, dx: f64) -> Vec<Pass> {
         let n = (w / dx).round() as usize;
-        ys.iter()
-            .enumerate()
-            .map(|(k, &y)| pass(k, (0..=n).map(|i| DVec3::new(i as f64 * dx, y, 0.0))))
-            .collect()
+        ys.iter().enumerate().map(|(k, &y)| pass(k, (0..=n).map(|i| DVec3::new(i as f64 * dx, y, 0.0)))).collect()
     }
 
     #[test]
@@ -409,10 +374,7 @@ mod tests {
         let inside = closest_point_on_triangle(DVec3::new(0.2, 0.2, 3.0), a, b, c);
         assert!(inside.distance(DVec3::new(0.2, 0.2, 0.0)) < 1e-15);
         assert_eq!(closest_point_on_triangle(DVec3::new(-1.0, -1.0, 0.0), a, b, c), a);
-        assert_eq!(
-            closest_point_on_triangle(DVec3::new(0.5, -2.0, 1.0), a, b, c),
-            DVec3::new(0.5, 0.0, 0.0)
-        );
+        assert_eq!(closest_point_on_triangle(DVec3::new(0.5, -2.0, 1.0), a, b, c), DVec3::new(0.5, 0.0, 0.0));
         let hyp = closest_point_on_triangle(DVec3::new(1.0, 1.0, 0.0), a, b, c);
         assert!(hyp.distance(DVec3::new(0.5, 0.5, 0.0)) < 1e-15);
     }
@@ -515,10 +477,7 @@ mod tests {
         let expected = r * (1.0 - alpha.cos());
         let facet_sag = r * (1.0 - (PI / 3.0 / 360.0).cos());
         let d = max_departure(&mesh, a, b);
-        assert!(
-            (d - expected).abs() <= facet_sag + 1e-6,
-            "departure {d}, expected {expected}"
-        );
+        assert!((d - expected).abs() <= facet_sag + 1e-6, "departure {d}, expected {expected}");
         // A segment lying on a flat mesh does not leave it.
         let flat = plane(100.0, 100.0, 7, 9);
         assert!(max_departure(&flat, DVec3::new(3.0, 5.0, 0.0), DVec3::new(97.0, 91.0, 0.0)) < 1e-12);

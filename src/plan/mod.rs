@@ -6,9 +6,9 @@
 //! reference by walks perpendicular to it; rasters repeat the offset.
 
 pub mod curve;
+mod error;
 pub mod lift;
 pub mod measure;
-mod error;
 pub mod metrics;
 pub mod point;
 pub mod raster;

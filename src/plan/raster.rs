@@ -126,7 +126,11 @@ pub fn raster(part: &Part, p: &RasterParams) -> Result<Path, PlanError> {
 /// fraction is the distance planned over the part's depth from the edge,
 /// estimated as its area over the edge's length (exact for a rectangle),
 /// and stays below 1 until the raster is done.
-pub fn raster_with_progress(part: &Part, p: &RasterParams, progress: &mut dyn FnMut(f64, &str)) -> Result<Path, PlanError> {
+pub fn raster_with_progress(
+    part: &Part,
+    p: &RasterParams,
+    progress: &mut dyn FnMut(f64, &str),
+) -> Result<Path, PlanError> {
     let edge = edge_half_edges(&part.boundary, "edge", p.edge)?;
     let r = raster_passes_with_progress(Surface::from(part), edge, p, progress)?;
     Ok(Path {
@@ -144,7 +148,12 @@ pub fn raster_passes(s: Surface, edge: &[u32], p: &RasterParams) -> Result<Raste
 }
 
 /// [`raster_passes`], with progress as in [`raster_with_progress`].
-pub fn raster_passes_with_progress(s: Surface, edge: &[u32], p: &RasterParams, progress: &mut dyn FnMut(f64, &str)) -> Result<Raster, PlanError> {
+pub fn raster_passes_with_progress(
+    s: Surface,
+    edge: &[u32],
+    p: &RasterParams,
+    progress: &mut dyn FnMut(f64, &str),
+) -> Result<Raster, PlanError> {
     positive("step", p.step)?;
     if let Some(f) = p.first {
         positive("first", f)?;
@@ -159,7 +168,10 @@ pub fn raster_passes_with_progress(s: Surface, edge: &[u32], p: &RasterParams, p
     let max_passes = (4.0 * lo.distance(hi) / smallest) as usize + 16;
     if max_passes > 1_000_000 {
         return Err(PlanError::NotPositive {
-            name: format!("step (at least {:.3e} mm on this part: smaller would plan over a million passes)", 4e-6 * lo.distance(hi)),
+            name: format!(
+                "step (at least {:.3e} mm on this part: smaller would plan over a million passes)",
+                4e-6 * lo.distance(hi)
+            ),
             value: smallest,
         });
     }
@@ -246,7 +258,9 @@ fn clear_of_passes(out: &Raster, closing: Vec<(u32, Segment)>, gap: f64, own_gap
     let grid = SegmentGrid::tagged(&lines, &tags, 2.5 * gap.max(own_gap));
     let mut kept = Vec::new();
     for (tag, g) in closing {
-        let near = |q: &crate::path::PathPoint| grid.distance_except(q.p, gap, tag) < gap || grid.distance_within(q.p, own_gap) < own_gap;
+        let near = |q: &crate::path::PathPoint| {
+            grid.distance_except(q.p, gap, tag) < gap || grid.distance_within(q.p, own_gap) < own_gap
+        };
         for piece in g.points.split(near) {
             if piece.len() >= 2 {
                 kept.push(Segment { points: piece.to_vec() });

@@ -45,7 +45,12 @@ pub fn resample(s: Surface, marks: &[Mark], r: &Resample) -> Vec<Vec<Mark>> {
 
 /// As [`resample`], with `adjust(marks, dense)` called on each piece's
 /// marks and mesh-edge crossings before they are thinned.
-pub fn resample_with(s: Surface, marks: &[Mark], r: &Resample, adjust: &dyn Fn(&[Mark], &mut Vec<Mark>)) -> Vec<Vec<Mark>> {
+pub fn resample_with(
+    s: Surface,
+    marks: &[Mark],
+    r: &Resample,
+    adjust: &dyn Fn(&[Mark], &mut Vec<Mark>),
+) -> Vec<Vec<Mark>> {
     let mut pieces = Vec::new();
     let mut dense = Vec::with_capacity(marks.len() * 4);
     let Some(first) = marks.first() else { return pieces };
@@ -215,7 +220,12 @@ pub(crate) fn split_chord(s: Surface, a: &Mark, b: &Mark, pieces: usize, out: &m
         let Location::Face(g) = ch.at else { return false };
         while k < pieces && ch.before + ch.len >= total * k as f64 / pieces as f64 {
             let t = if ch.len > 0.0 { (total * k as f64 / pieces as f64 - ch.before) / ch.len } else { 0.0 };
-            out.push(Mark { p: ch.a.lerp(ch.b, t.clamp(0.0, 1.0)), at: ch.at, n: s.mesh.normals[g as usize], away: a.away });
+            out.push(Mark {
+                p: ch.a.lerp(ch.b, t.clamp(0.0, 1.0)),
+                at: ch.at,
+                n: s.mesh.normals[g as usize],
+                away: a.away,
+            });
             k += 1;
         }
         k < pieces && ch.before < 2.0 * total

@@ -5,9 +5,9 @@
 
 use super::curve::{extend_ends, resample_params, split_at_holes, Ends, SegmentGrid};
 use super::error::positive;
-use super::resample::{default_max_gap, default_tolerance};
 use super::lift;
 use super::measure::SectionLength;
+use super::resample::{default_max_gap, default_tolerance};
 use super::walk::{lifted, walk_section, WalkStart, MAX_PANEL};
 use super::{Location, Mark, PlanError, Surface};
 use crate::geom::{closest_on_triangle, Plane};
@@ -87,12 +87,19 @@ pub fn spiral_pass(s: Surface, p: &SpiralParams) -> Result<Pass, PlanError> {
         return Err(PlanError::NotPositive { name: "start".into(), value: p.start });
     }
     if !(3..=36_000).contains(&p.angles_per_turn) {
-        return Err(PlanError::NotPositive { name: "angles_per_turn (3 to 36000)".into(), value: p.angles_per_turn as f64 });
+        return Err(PlanError::NotPositive {
+            name: "angles_per_turn (3 to 36000)".into(),
+            value: p.angles_per_turn as f64,
+        });
     }
     let (lo, hi) = s.mesh.bounding_box();
     if lo.distance(hi) / pitch * p.angles_per_turn as f64 > 1e8 {
         return Err(PlanError::NotPositive {
-            name: format!("pitch (at least {:.3e} mm on this part with {} angles per turn)", lo.distance(hi) * p.angles_per_turn as f64 / 1e8, p.angles_per_turn),
+            name: format!(
+                "pitch (at least {:.3e} mm on this part with {} angles per turn)",
+                lo.distance(hi) * p.angles_per_turn as f64 / 1e8,
+                p.angles_per_turn
+            ),
             value: pitch,
         });
     }
@@ -112,7 +119,14 @@ pub fn spiral_pass(s: Surface, p: &SpiralParams) -> Result<Pass, PlanError> {
     let turns = radial.iter().map(Vec::len).max().unwrap_or(0);
     let empty: [Vec<DVec3>; 0] = [];
     let no_reference = SegmentGrid::new(&empty, 1.0);
-    let ends = Ends { near: &no_reference, along: &no_reference, d: pitch, reach: 3.0 * pitch, step: (0.25 * pitch).min(r.max_gap), level: None };
+    let ends = Ends {
+        near: &no_reference,
+        along: &no_reference,
+        d: pitch,
+        reach: 3.0 * pitch,
+        step: (0.25 * pitch).min(r.max_gap),
+        level: None,
+    };
     let mut segments = Vec::new();
     let mut run: Vec<Mark> = Vec::new();
     let mut flush = |run: &mut Vec<Mark>| {
@@ -137,7 +151,11 @@ pub fn spiral_pass(s: Surface, p: &SpiralParams) -> Result<Pass, PlanError> {
     }
     flush(&mut run);
     if segments.is_empty() {
-        return Err(PlanError::BeyondSurface { name: "start".into(), value: p.start, reason: "no spiral point lies on the surface".into() });
+        return Err(PlanError::BeyondSurface {
+            name: "start".into(),
+            value: p.start,
+            reason: "no spiral point lies on the surface".into(),
+        });
     }
     Ok(Pass { kind: None, index: 0, segments })
 }
@@ -185,7 +203,9 @@ fn centre(s: Surface, c: &Centre) -> Result<(DVec3, Location, DVec3), PlanError>
         Centre::Point(xyz) => {
             let x = DVec3::from_array(xyz);
             if !x.is_finite() {
-                return Err(PlanError::CentreOffMesh { reason: format!("({}, {}, {}) is not a finite point", xyz[0], xyz[1], xyz[2]) });
+                return Err(PlanError::CentreOffMesh {
+                    reason: format!("({}, {}, {}) is not a finite point", xyz[0], xyz[1], xyz[2]),
+                });
             }
             let mut best = (f64::INFINITY, 0, x);
             for f in 0..s.mesh.face_count() {
@@ -198,13 +218,17 @@ fn centre(s: Surface, c: &Centre) -> Result<(DVec3, Location, DVec3), PlanError>
             }
             if best.0 > CENTRE_SNAP {
                 return Err(PlanError::CentreOffMesh {
-                    reason: format!("({}, {}, {}) is {:.3} mm from the mesh (at most {CENTRE_SNAP} mm)", xyz[0], xyz[1], xyz[2], best.0),
+                    reason: format!(
+                        "({}, {}, {}) is {:.3} mm from the mesh (at most {CENTRE_SNAP} mm)",
+                        xyz[0], xyz[1], xyz[2], best.0
+                    ),
                 });
             }
             Ok((best.2, Location::Face(best.1 as u32), s.mesh.normals[best.1]))
         }
         Centre::Hole(id) => {
-            let holes: Vec<usize> = (0..s.boundary.loops.len()).filter(|&l| s.boundary.loops[l].kind == LoopKind::Hole).collect();
+            let holes: Vec<usize> =
+                (0..s.boundary.loops.len()).filter(|&l| s.boundary.loops[l].kind == LoopKind::Hole).collect();
             let Some(&l) = id.checked_sub(1).and_then(|i| holes.get(i)) else {
                 return Err(PlanError::NoSuchHole { id, count: holes.len() });
             };
@@ -216,7 +240,9 @@ fn centre(s: Surface, c: &Centre) -> Result<(DVec3, Location, DVec3), PlanError>
                 let w = s.mesh.positions[a as usize].distance(s.mesh.positions[b as usize]);
                 normal += s.mesh.normals[h as usize / 3] * w;
             }
-            let n = normal.try_normalize().ok_or(PlanError::Internal { place: "spiral centre", reason: format!("hole #{id} has no extent") })?;
+            let n = normal
+                .try_normalize()
+                .ok_or(PlanError::Internal { place: "spiral centre", reason: format!("hole #{id} has no extent") })?;
             Ok((lp.barycentre(s.mesh), Location::Hole(l as u32), n))
         }
     }

@@ -218,7 +218,9 @@ pub fn walk_distance(s: Surface, start: &WalkStart, distance: f64, bridge: bool)
     });
     match (landing, end) {
         (Some(l), _) => WalkEnd::Reached(l),
-        (None, SectionEnd::Boundary { at, half_edge, .. }) => WalkEnd::Boundary { at, half_edge, length: measure.length() },
+        (None, SectionEnd::Boundary { at, half_edge, .. }) => {
+            WalkEnd::Boundary { at, half_edge, length: measure.length() }
+        }
         (None, SectionEnd::Closed { .. }) => WalkEnd::Closed { length: measure.length() },
         (None, _) => WalkEnd::Lost,
     }
@@ -239,7 +241,14 @@ pub fn lifted(s: Surface, at: Location, p: DVec3) -> DVec3 {
 /// panel's bulge times (chord / panel)²; where that is over 1e-4 of the
 /// walk (facets about as wide as a walk on a tight curve) a few secant
 /// steps on the length measured to the point correct it.
-fn landing_parameter(s: Surface, measure: &mut SectionLength, ch: &Chord, before: f64, measured: f64, distance: f64) -> f64 {
+fn landing_parameter(
+    s: Surface,
+    measure: &mut SectionLength,
+    ch: &Chord,
+    before: f64,
+    measured: f64,
+    distance: f64,
+) -> f64 {
     let (mut t0, mut l0, mut t1, mut l1) = (0.0, before, 1.0, measured);
     let mut t = if l1 > l0 { ((distance - l0) / (l1 - l0)).clamp(0.0, 1.0) } else { 0.0 };
     let (base, start) = measure.last_panel();
@@ -256,7 +265,11 @@ fn landing_parameter(s: Surface, measure: &mut SectionLength, ch: &Chord, before
             break;
         }
         // Keep the two nearest the target on either side.
-        if l < distance { (t0, l0) = (t, l) } else { (t1, l1) = (t, l) }
+        if l < distance {
+            (t0, l0) = (t, l)
+        } else {
+            (t1, l1) = (t, l)
+        }
         if l1 <= l0 {
             break;
         }

@@ -130,9 +130,7 @@ fn follow(robot: &Robot, flanges: &[DAffine3], s: u8, params: &ConfigParams) -> 
             return Err((i, Obstruction::Singular { a5: q[4] }));
         }
         let prev = joints.last().copied().unwrap_or(home);
-        let pick = turns(robot, &q)
-            .into_iter()
-            .min_by(|a, b| distance(a, &prev).total_cmp(&distance(b, &prev)));
+        let pick = turns(robot, &q).into_iter().min_by(|a, b| distance(a, &prev).total_cmp(&distance(b, &prev)));
         match pick {
             Some(q) => joints.push(q),
             None => {

@@ -135,11 +135,7 @@ impl Opw {
         let rho = rho2.sqrt();
         let phi = c.y.atan2(c.x);
         let off = self.b.atan2(rho);
-        let (t1, radial) = if behind {
-            (phi + off - std::f64::consts::PI, -rho)
-        } else {
-            (phi - off, rho)
-        };
+        let (t1, radial) = if behind { (phi + off - std::f64::consts::PI, -rho) } else { (phi - off, rho) };
         let (dx, dz) = (radial - self.a1, c.z - self.c1);
         let k = self.a2.hypot(self.c3);
         let cos_e = (dx * dx + dz * dz - self.c2 * self.c2 - k * k) / (2.0 * self.c2 * k);
@@ -193,13 +189,21 @@ pub fn turn(q: &Joints) -> u8 {
 
 fn wrap_pi(a: f64) -> f64 {
     let w = (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
-    if w <= -std::f64::consts::PI { w + std::f64::consts::TAU } else { w }
+    if w <= -std::f64::consts::PI {
+        w + std::f64::consts::TAU
+    } else {
+        w
+    }
 }
 
 /// An angle in degrees brought to (−180, 180].
 pub fn wrap180(a: f64) -> f64 {
     let w = (a + 180.0).rem_euclid(360.0) - 180.0;
-    if w <= -180.0 { w + 360.0 } else { w }
+    if w <= -180.0 {
+        w + 360.0
+    } else {
+        w
+    }
 }
 
 #[cfg(test)]

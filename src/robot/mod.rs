@@ -11,7 +11,11 @@ use glam::{DAffine3, DMat3, DVec3};
 use crate::geom::frames::abc_from_matrix;
 use crate::mesh::Mesh;
 use crate::motion::speed::Timed;
-use crate::motion::{link::link, timing::{time, TimedWaypoint}, MotionError, MotionParams, Source};
+use crate::motion::{
+    link::link,
+    timing::{time, TimedWaypoint},
+    MotionError, MotionParams, Source,
+};
 use crate::path::{Path, Pose, PoseKind, Toolpath};
 use cell::{Cell, CellError};
 use config::{choose, ConfigError, ConfigParams, Jump, Obstruction};
@@ -80,11 +84,8 @@ pub fn plan_program(
     let timing = time(&portions, motion);
     let place = cell.part_in_base();
     let tool_inv = cell.tool_frame().inverse();
-    let tcps: Vec<DAffine3> = timing
-        .waypoints
-        .iter()
-        .map(|tw| place * DAffine3 { matrix3: tw.w.r, translation: tw.w.p })
-        .collect();
+    let tcps: Vec<DAffine3> =
+        timing.waypoints.iter().map(|tw| place * DAffine3 { matrix3: tw.w.r, translation: tw.w.p }).collect();
     // The tool may also be turned half a turn about its axis for the whole
     // task (a line probe across the travel stays across it): tried when
     // the first choice fails.
@@ -111,7 +112,9 @@ pub fn plan_program(
         Some(s) => s,
         None => {
             return Err(match first_error.expect("two attempts were made") {
-                ConfigError::Unreachable { index, status, why } => unreachable_error(path, &timing.waypoints, index, status, why, &robot),
+                ConfigError::Unreachable { index, status, why } => {
+                    unreachable_error(path, &timing.waypoints, index, status, why, &robot)
+                }
                 other => ProgramError::Config(other),
             })
         }
@@ -134,7 +137,13 @@ pub fn plan_program(
         .collect();
     let portion_pass = portions
         .iter()
-        .map(|p| p.waypoints.iter().find_map(|w| w.source).filter(|_| p.kind == PoseKind::Scan).map(|s| path.passes[s.pass].index))
+        .map(|p| {
+            p.waypoints
+                .iter()
+                .find_map(|w| w.source)
+                .filter(|_| p.kind == PoseKind::Scan)
+                .map(|s| path.passes[s.pass].index)
+        })
         .collect();
     let axis_overspeed = overspeed(&robot, &poses);
     Ok(RobotProgram {
@@ -155,7 +164,8 @@ pub fn plan_program(
 impl RobotProgram {
     /// The poses as the path file's toolpath (robot base frame).
     pub fn toolpath(&self) -> Toolpath {
-        let poses = self.poses.iter().map(|q| Pose { p: q.p.to_array(), abc: q.abc, t: q.t, v: q.v, kind: q.kind }).collect();
+        let poses =
+            self.poses.iter().map(|q| Pose { p: q.p.to_array(), abc: q.abc, t: q.t, v: q.v, kind: q.kind }).collect();
         Toolpath { poses }
     }
 }
@@ -178,7 +188,14 @@ fn overspeed(robot: &Robot, poses: &[ProgramPose]) -> Vec<Jump> {
     out
 }
 
-fn unreachable_error(path: &Path, waypoints: &[TimedWaypoint], index: usize, status: u8, why: Obstruction, robot: &Robot) -> ProgramError {
+fn unreachable_error(
+    path: &Path,
+    waypoints: &[TimedWaypoint],
+    index: usize,
+    status: u8,
+    why: Obstruction,
+    robot: &Robot,
+) -> ProgramError {
     let name = |s: &Source| format!("pass {} point {}", path.passes[s.pass].index, s.point);
     let what = match &waypoints[index].w.source {
         Some(s) => format!("{} (pose {index})", name(s)),
@@ -201,7 +218,12 @@ fn unreachable_error(path: &Path, waypoints: &[TimedWaypoint], index: usize, sta
             "move the part away from the robot (cell \"part\")".to_string(),
         ),
         Obstruction::Limit { axis, value } => (
-            format!("A{} would be {value:.1}° outside {:.0}..{:.0}°", axis + 1, robot.limits[axis].0, robot.limits[axis].1),
+            format!(
+                "A{} would be {value:.1}° outside {:.0}..{:.0}°",
+                axis + 1,
+                robot.limits[axis].0,
+                robot.limits[axis].1
+            ),
             "tilt or move the part (cell \"part\" A, B, C) or rotate the tool frame".to_string(),
         ),
         Obstruction::Singular { a5 } => (

@@ -187,7 +187,15 @@ pub fn with_edges(mesh: &Mesh, mut b: Boundary, preds: &[&dyn Fn(DVec3) -> bool]
 }
 
 pub fn part(name: &str, mesh: Mesh, boundary: Boundary) -> Part {
-    Part { name: name.into(), mesh, boundary, components: vec![], non_manifold_edges: 0, repairs: vec![], warnings: vec![] }
+    Part {
+        name: name.into(),
+        mesh,
+        boundary,
+        components: vec![],
+        non_manifold_edges: 0,
+        repairs: vec![],
+        warnings: vec![],
+    }
 }
 
 /// Distance from `p` to triangle `f` of `mesh`.

@@ -164,7 +164,12 @@ mod tests {
     fn telegram(c: &AKorr, q: Joints) -> RobTelegram {
         let t = c.tcp(&q);
         let abc = mft::geom::frames::abc_from_matrix(&t.matrix3);
-        RobTelegram { rist: Some([t.translation.x, t.translation.y, t.translation.z, abc[0], abc[1], abc[2]]), aipos: Some(q), delay: None, ipoc: 1 }
+        RobTelegram {
+            rist: Some([t.translation.x, t.translation.y, t.translation.z, abc[0], abc[1], abc[2]]),
+            aipos: Some(q),
+            delay: None,
+            ipoc: 1,
+        }
     }
 
     #[test]

@@ -68,7 +68,11 @@ pub enum CorrectionKind {
 
 /// The correction of a given kind; AKorr uses the robot, base and tool of
 /// `cell` and the axis speeds at cycle `dt` (s).
-pub fn make(kind: CorrectionKind, cell: &mft::robot::cell::Cell, dt: f64) -> Result<Box<dyn Correction>, CorrectionError> {
+pub fn make(
+    kind: CorrectionKind,
+    cell: &mft::robot::cell::Cell,
+    dt: f64,
+) -> Result<Box<dyn Correction>, CorrectionError> {
     match kind {
         CorrectionKind::Rkorr => Ok(Box::new(RKorr::default())),
         CorrectionKind::Akorr => Ok(Box::new(AKorr::from_cell(cell)?.with_cycle(dt))),

@@ -35,9 +35,12 @@ pub struct LimitsError {
 
 impl Limits {
     pub fn validate(&self) -> Result<(), LimitsError> {
-        for (name, value) in
-            [("max-speed", self.v_lin), ("max-acc", self.a_lin), ("max-rot-speed", self.v_rot), ("max-rot-acc", self.a_rot)]
-        {
+        for (name, value) in [
+            ("max-speed", self.v_lin),
+            ("max-acc", self.a_lin),
+            ("max-rot-speed", self.v_rot),
+            ("max-rot-acc", self.a_rot),
+        ] {
             if !(value.is_finite() && value > 0.0) {
                 return Err(LimitsError { name, value });
             }

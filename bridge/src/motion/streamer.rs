@@ -115,11 +115,18 @@ pub enum CommandError {
 /// Something that happened in a cycle, for the log and the clients.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Event {
-    Loaded { poses: usize, duration: f64 },
+    Loaded {
+        poses: usize,
+        duration: f64,
+    },
     /// The path began; `t0_ipoc` is the IPOC at which path time 0 is
     /// commanded (path time `t` is commanded at `t0_ipoc + 1000·t`).
-    Started { t0_ipoc: f64 },
-    ApproachStarted { duration: f64 },
+    Started {
+        t0_ipoc: f64,
+    },
+    ApproachStarted {
+        duration: f64,
+    },
     Pausing,
     Paused,
     Resumed,
@@ -128,7 +135,9 @@ pub enum Event {
     Done,
     /// The step limiter had to cut the command (should never happen on a
     /// checked path; counts in telemetry).
-    Clamped { path_t: f64 },
+    Clamped {
+        path_t: f64,
+    },
     Finishing,
     ApproachDone,
 }
@@ -296,7 +305,11 @@ impl Streamer {
                 }
                 let delta = pose_diff(&start, &self.commanded);
                 let lead = self.line_to(delta, self.cfg.approach_v_lin, self.cfg.approach_v_rot);
-                let lead = if lin_norm(&delta) < 1e-9 && rot_norm(&delta) < 1e-9 { Line { duration: 0.0, ..lead } } else { lead };
+                let lead = if lin_norm(&delta) < 1e-9 && rot_norm(&delta) < 1e-9 {
+                    Line { duration: 0.0, ..lead }
+                } else {
+                    lead
+                };
                 // Whole turns that bring the path's angles next to the commanded ones.
                 let target = crate::motion::add(&self.commanded, &delta);
                 let shift = sub(&target, &start);
@@ -456,7 +469,8 @@ impl Streamer {
     fn choose_sigma(&self, plan: &Plan, goal: f64) -> f64 {
         // 3 % below the limits: room for the telegram's 4-decimal rounding.
         let l = &self.cfg.limits;
-        let margin = Limits { v_lin: l.v_lin * 0.97, a_lin: l.a_lin * 0.97, v_rot: l.v_rot * 0.97, a_rot: l.a_rot * 0.97 };
+        let margin =
+            Limits { v_lin: l.v_lin * 0.97, a_lin: l.a_lin * 0.97, v_rot: l.v_rot * 0.97, a_rot: l.a_rot * 0.97 };
         let feasible = |s: f64| {
             let tau = (self.tau + s * self.cfg.dt).min(plan.duration());
             let d = sub(&plan.sample(tau), &self.commanded);

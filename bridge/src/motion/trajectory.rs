@@ -186,9 +186,15 @@ pub struct Line {
 impl Line {
     pub fn new(from: Vec6, delta: Vec6, v_lin: f64, v_rot: f64, limits: &Limits, dt: f64) -> Line {
         let (dl, dr) = (lin_norm(&delta), rot_norm(&delta));
-        let t = [1.5 * dl / v_lin, 1.5 * dr / v_rot, (6.0 * dl / limits.a_lin).sqrt(), (6.0 * dr / limits.a_rot).sqrt(), dt]
-            .into_iter()
-            .fold(0.0, f64::max);
+        let t = [
+            1.5 * dl / v_lin,
+            1.5 * dr / v_rot,
+            (6.0 * dl / limits.a_lin).sqrt(),
+            (6.0 * dr / limits.a_rot).sqrt(),
+            dt,
+        ]
+        .into_iter()
+        .fold(0.0, f64::max);
         Line { from, delta, duration: 1.25 * t }
     }
 

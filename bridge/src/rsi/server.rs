@@ -346,7 +346,14 @@ impl Loop {
                 let _ = self.log.send(LogEvent::Correction(e));
             }
         }
-        write_sen(out, &self.settings.sen_type, self.correction.tag(), &self.korr, self.streamer.finish_requested(), rob.ipoc);
+        write_sen(
+            out,
+            &self.settings.sen_type,
+            self.correction.tag(),
+            &self.korr,
+            self.streamer.finish_requested(),
+            rob.ipoc,
+        );
         let compute_us = arrived.elapsed().as_micros().min(u32::MAX as u128) as u32;
         self.stats.compute_us_max = self.stats.compute_us_max.max(compute_us);
         if let Err(e) = self.socket.send_to(out.as_bytes(), from) {

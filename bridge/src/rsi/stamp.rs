@@ -166,7 +166,10 @@ pub fn recv_from_stamped(socket: &UdpSocket, buf: &mut [u8]) -> std::io::Result<
             libc::AF_INET => {
                 // SAFETY: the kernel wrote a sockaddr_in.
                 let a = unsafe { *(&name as *const libc::sockaddr_storage as *const libc::sockaddr_in) };
-                SocketAddr::V4(SocketAddrV4::new(Ipv4Addr::from(u32::from_be(a.sin_addr.s_addr)), u16::from_be(a.sin_port)))
+                SocketAddr::V4(SocketAddrV4::new(
+                    Ipv4Addr::from(u32::from_be(a.sin_addr.s_addr)),
+                    u16::from_be(a.sin_port),
+                ))
             }
             libc::AF_INET6 => {
                 // SAFETY: the kernel wrote a sockaddr_in6.

@@ -341,7 +341,9 @@ mod tests {
         }
         assert!(parse_rob(b"<Rob><IPOC>1</IPOC></Rob><Rob/>").is_err());
         assert!(parse_rob(b"<Rob><A><B></A></B><IPOC>1</IPOC></Rob>").is_err());
-        assert!(parse_rob(b"<Rob><RIst X=\"inf\" Y=\"0\" Z=\"0\" A=\"0\" B=\"0\" C=\"0\"/><IPOC>1</IPOC></Rob>").is_err());
+        assert!(
+            parse_rob(b"<Rob><RIst X=\"inf\" Y=\"0\" Z=\"0\" A=\"0\" B=\"0\" C=\"0\"/><IPOC>1</IPOC></Rob>").is_err()
+        );
     }
 
     #[test]

@@ -61,9 +61,12 @@ impl Log {
     fn rsi_event(&self, e: LogEvent) {
         use serde_json::json;
         match e {
-            LogEvent::Session { peer, ipoc } => {
-                self.emit("info", "rsi_session", &format!("controller {peer} connected (IPOC {ipoc}); correction zero"), None)
-            }
+            LogEvent::Session { peer, ipoc } => self.emit(
+                "info",
+                "rsi_session",
+                &format!("controller {peer} connected (IPOC {ipoc}); correction zero"),
+                None,
+            ),
             LogEvent::SessionLost { moving: true, ipoc } => self.emit(
                 "error",
                 "rsi_lost",
@@ -80,7 +83,9 @@ impl Log {
                 self.emit("warn", "rsi_late", &format!("controller counts {delay} late answers (IPOC {ipoc})"), None)
             }
             LogEvent::Correction(e) => self.emit("error", "correction", &e.to_string(), None),
-            LogEvent::Realtime(Ok(p)) => self.emit("info", "realtime", &format!("RSI loop runs SCHED_FIFO priority {p}"), None),
+            LogEvent::Realtime(Ok(p)) => {
+                self.emit("info", "realtime", &format!("RSI loop runs SCHED_FIFO priority {p}"), None)
+            }
             LogEvent::Realtime(Err(e)) => self.emit("warn", "realtime", &e, None),
             LogEvent::Io(e) => self.emit("error", "io", &e, None),
             LogEvent::Motion(m) => match m {
@@ -109,9 +114,12 @@ impl Log {
                     &format!("stopping ({}): decelerating on the path", reason(r)),
                     Some(json!({"reason": r})),
                 ),
-                Event::Stopped(r) => {
-                    self.emit("info", "stopped", &format!("at rest after stop ({})", reason(r)), Some(json!({"reason": r})))
-                }
+                Event::Stopped(r) => self.emit(
+                    "info",
+                    "stopped",
+                    &format!("at rest after stop ({})", reason(r)),
+                    Some(json!({"reason": r})),
+                ),
                 Event::Done => self.emit("info", "done", "path finished", None),
                 Event::Clamped { path_t } => self.emit(
                     "warn",

@@ -144,15 +144,17 @@ impl Bridge {
             .map_err(|source| BridgeError::Bind { addr: cfg.rsi, source })?;
         let rsi_addr = rsi.local_addr;
         log.spawn_rsi_reader(log_rx);
-        let listener =
-            tokio::net::TcpListener::bind(cfg.http).await.map_err(|source| BridgeError::Bind { addr: cfg.http, source })?;
+        let listener = tokio::net::TcpListener::bind(cfg.http)
+            .await
+            .map_err(|source| BridgeError::Bind { addr: cfg.http, source })?;
         let http_addr = listener.local_addr().map_err(|source| BridgeError::Bind { addr: cfg.http, source })?;
         let port = http_addr.port();
         let mut origins = vec![format!("http://127.0.0.1:{port}"), format!("http://localhost:{port}")];
         origins.extend(cfg.allow_origins.iter().map(|o| o.trim_end_matches('/').to_string()));
-        let hosts = http_addr.ip().is_loopback().then(|| {
-            vec![format!("127.0.0.1:{port}"), format!("localhost:{port}"), format!("[::1]:{port}")]
-        });
+        let hosts = http_addr
+            .ip()
+            .is_loopback()
+            .then(|| vec![format!("127.0.0.1:{port}"), format!("localhost:{port}"), format!("[::1]:{port}")]);
         let (stop, shutdown) = tokio::sync::watch::channel(false);
         let (telemetry, _) = tokio::sync::broadcast::channel(16);
         let app = Arc::new(App {
@@ -172,7 +174,12 @@ impl Bridge {
             Some(dir) if dir.is_dir() => router.fallback_service(tower_http::services::ServeDir::new(dir)),
             other => {
                 if let Some(dir) = other {
-                    log.emit("warn", "no_page", &format!("page folder {} not found; serving a note instead", dir.display()), None);
+                    log.emit(
+                        "warn",
+                        "no_page",
+                        &format!("page folder {} not found; serving a note instead", dir.display()),
+                        None,
+                    );
                 }
                 router.route("/", get(no_page))
             }
@@ -187,7 +194,12 @@ impl Bridge {
                 .await;
         });
         tokio::spawn(ws::telemetry_task(app.clone()));
-        log.emit("info", "listening", &format!("HTTP and WebSocket on http://{http_addr}, RSI on udp://{rsi_addr}"), None);
+        log.emit(
+            "info",
+            "listening",
+            &format!("HTTP and WebSocket on http://{http_addr}, RSI on udp://{rsi_addr}"),
+            None,
+        );
         Ok(Bridge { http_addr, rsi_addr, token, app, stop, server })
     }
 
@@ -251,14 +263,24 @@ async fn ws_upgrade(
     let origin = header_str(header::ORIGIN);
     if let Some(origin) = &origin {
         if !app.origins.iter().any(|o| o.eq_ignore_ascii_case(origin.trim_end_matches('/'))) {
-            app.log.emit("warn", "refused", &format!("WebSocket refused: Origin {origin:?} is not allowed (see --allow-origin)"), None);
+            app.log.emit(
+                "warn",
+                "refused",
+                &format!("WebSocket refused: Origin {origin:?} is not allowed (see --allow-origin)"),
+                None,
+            );
             return (StatusCode::FORBIDDEN, "Origin not allowed\n").into_response();
         }
     }
     match query.get("token") {
         Some(t) if same_token(t, &app.token) => {}
         _ => {
-            app.log.emit("warn", "refused", &format!("WebSocket refused: missing or wrong token (Origin {origin:?})"), None);
+            app.log.emit(
+                "warn",
+                "refused",
+                &format!("WebSocket refused: missing or wrong token (Origin {origin:?})"),
+                None,
+            );
             return (StatusCode::UNAUTHORIZED, "token missing or wrong\n").into_response();
         }
     }

@@ -160,7 +160,12 @@ fn malformed(app: &App, conn: u64) {
     let state = app.rsi.telemetry().state;
     if state.moving() {
         app.rsi.command_nowait(Command::Stop(StopReason::BadMessage));
-        app.log.emit("warn", "bad_message", &format!("malformed message from client {conn} during motion: stopping"), None);
+        app.log.emit(
+            "warn",
+            "bad_message",
+            &format!("malformed message from client {conn} during motion: stopping"),
+            None,
+        );
     }
 }
 
@@ -190,7 +195,9 @@ async fn request(app: &Arc<App>, conn: u64, text: &str) -> Value {
     let id = msg.get("id").cloned().unwrap_or(Value::Null);
     match msg.get("v").and_then(Value::as_u64) {
         Some(PROTOCOL) => {}
-        Some(v) => return bad("version", format!("protocol version {v} is not spoken here (this bridge speaks {PROTOCOL})")),
+        Some(v) => {
+            return bad("version", format!("protocol version {v} is not spoken here (this bridge speaks {PROTOCOL})"))
+        }
         None => return bad("bad_message", "field \"v\" (protocol version, 1) is missing".into()),
     }
     let Some(kind) = msg.get("type").and_then(Value::as_str) else {
@@ -258,7 +265,9 @@ async fn load(app: &Arc<App>, conn: u64, id: &Value, msg: &Value) -> Value {
     let limits = app.cfg.streamer.limits;
     let dt = app.cfg.streamer.dt;
     let axes = match app.cfg.correction {
-        crate::correction::CorrectionKind::Akorr => crate::correction::AKorr::from_cell(&app.cfg.cell).ok().map(|a| a.with_cycle(dt)),
+        crate::correction::CorrectionKind::Akorr => {
+            crate::correction::AKorr::from_cell(&app.cfg.cell).ok().map(|a| a.with_cycle(dt))
+        }
         crate::correction::CorrectionKind::Rkorr => None,
     };
     let checked = tokio::task::spawn_blocking(move || {

@@ -28,7 +28,11 @@ pub async fn bridge_with(f: impl FnOnce(&mut BridgeConfig)) -> Bridge {
 }
 
 /// Opens the WebSocket with the given Origin (None: no header) and token.
-pub async fn connect(b: &Bridge, origin: Option<&str>, token: Option<&str>) -> Result<Ws, tokio_tungstenite::tungstenite::Error> {
+pub async fn connect(
+    b: &Bridge,
+    origin: Option<&str>,
+    token: Option<&str>,
+) -> Result<Ws, tokio_tungstenite::tungstenite::Error> {
     let url = match token {
         Some(t) => format!("ws://{}/ws?token={t}", b.http_addr),
         None => format!("ws://{}/ws", b.http_addr),
@@ -115,7 +119,12 @@ pub fn load_msg(tp: &Toolpath) -> Value {
 /// (0.0004 mm or deg) is allowed.
 pub fn check_trace_limits(trace: &[SimSample], l: &Limits, dt: f64) -> Result<(), String> {
     let q = 0.0004;
-    let loose = Limits { v_lin: l.v_lin + q / dt, a_lin: l.a_lin + q / (dt * dt), v_rot: l.v_rot + q / dt, a_rot: l.a_rot + q / (dt * dt) };
+    let loose = Limits {
+        v_lin: l.v_lin + q / dt,
+        a_lin: l.a_lin + q / (dt * dt),
+        v_rot: l.v_rot + q / dt,
+        a_rot: l.a_rot + q / (dt * dt),
+    };
     let mut checked = 0;
     for (k, w) in trace.windows(3).enumerate() {
         if w.iter().any(|s| s.late) {

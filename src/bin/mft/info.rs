@@ -2,9 +2,9 @@
 //! loops, numbered edges, repairs and warnings — as text or JSON.
 
 use crate::load_args::{parse_vector, LoadArgs};
-use mft::mesh::edges::edge_near;
 use clap::Args;
 use mft::mesh::boundary::{BoundaryLoop, LoopKind};
+use mft::mesh::edges::edge_near;
 use mft::mesh::{load_file, Part};
 use serde_json::json;
 use std::path::PathBuf;

@@ -7,7 +7,10 @@ use std::path::{Path as FsPath, PathBuf};
 
 use mft::mesh::Mesh;
 
-use mft::export::{csv::write_csv, krl::{write_krl, KrlOptions}};
+use mft::export::{
+    csv::write_csv,
+    krl::{write_krl, KrlOptions},
+};
 use mft::geom::frames::Twist;
 use mft::motion::MotionParams;
 use mft::path::Path;
@@ -113,7 +116,9 @@ pub fn robot_options(a: &RobotArgs) -> Result<RobotOptions, String> {
     };
     motion.validate().map_err(|e| match e {
         // The motion fields the CLI sets have flags of the same names.
-        mft::motion::MotionError::BadParameter { name, value, what } => format!("--{}={value}: {what}", name.replace('_', "-")),
+        mft::motion::MotionError::BadParameter { name, value, what } => {
+            format!("--{}={value}: {what}", name.replace('_', "-"))
+        }
         other => other.to_string(),
     })?;
     let mut config = ConfigParams::default();
@@ -121,7 +126,12 @@ pub fn robot_options(a: &RobotArgs) -> Result<RobotOptions, String> {
         config.singularity_margin = m;
     }
     let k = KrlOptions::default();
-    let opts = KrlOptions { name: a.name.clone().unwrap_or(k.name), axes: a.axes, max_lines: a.max_lines.unwrap_or(k.max_lines), ..k };
+    let opts = KrlOptions {
+        name: a.name.clone().unwrap_or(k.name),
+        axes: a.axes,
+        max_lines: a.max_lines.unwrap_or(k.max_lines),
+        ..k
+    };
     mft::export::krl::validate_name(&opts.name).map_err(|e| e.to_string())?;
     Ok((motion, config, opts))
 }
@@ -132,7 +142,13 @@ pub type RobotOptions = (MotionParams, ConfigParams, KrlOptions);
 /// Plans the robot program for `path` with the checked `options` (and the
 /// cell and output choices of `a`), writes its files into `out`, prints
 /// warnings to stderr and returns a one-line summary.
-pub fn write_program(path: &Path, mesh: Option<&Mesh>, a: &RobotArgs, options: RobotOptions, out: &FsPath) -> Result<String, String> {
+pub fn write_program(
+    path: &Path,
+    mesh: Option<&Mesh>,
+    a: &RobotArgs,
+    options: RobotOptions,
+    out: &FsPath,
+) -> Result<String, String> {
     let cell = match &a.cell {
         Some(f) => {
             let t = std::fs::read_to_string(f).map_err(|e| format!("{}: {e}", f.display()))?;
@@ -142,7 +158,8 @@ pub fn write_program(path: &Path, mesh: Option<&Mesh>, a: &RobotArgs, options: R
     };
     let (motion, config, opts) = options;
     let program = plan_program(path, mesh, &cell, &motion, &config).map_err(|e| e.to_string())?;
-    let mut files: Vec<(String, String)> = write_krl(&program, &opts).map_err(|e| e.to_string())?.into_iter().map(|f| (f.name, f.text)).collect();
+    let mut files: Vec<(String, String)> =
+        write_krl(&program, &opts).map_err(|e| e.to_string())?.into_iter().map(|f| (f.name, f.text)).collect();
     if a.csv {
         files.push((format!("{}.csv", opts.name), write_csv(&program)));
     }
@@ -155,7 +172,12 @@ pub fn write_program(path: &Path, mesh: Option<&Mesh>, a: &RobotArgs, options: R
         eprintln!("mft: warning: A{} steps {:.1}° into pose {}", j.axis + 1, j.step, j.index);
     }
     for j in program.axis_overspeed.iter().take(5) {
-        eprintln!("mft: warning: A{} would need {:.0}°/s into pose {} (the controller will slow down there)", j.axis + 1, j.step, j.index);
+        eprintln!(
+            "mft: warning: A{} would need {:.0}°/s into pose {} (the controller will slow down there)",
+            j.axis + 1,
+            j.step,
+            j.index
+        );
     }
     Ok(format!(
         "{}: {} poses, S 'B{:03b}', cycle time {:.1} s, {} files in {}",

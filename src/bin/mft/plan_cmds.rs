@@ -1,13 +1,13 @@
 //! `mft curve`, `mft raster`, `mft point`, `mft spiral`: parse the request
 //! into the library's parameter struct, plan, write the path file.
 
+use crate::krl::{robot_options, write_program, RobotArgs};
 use crate::load_args::{parse_vector, LoadArgs};
 use crate::plan_args::{edge_by_point, EdgeArgs, OutputArgs, SampleArgs};
 use clap::Args;
 use mft::mesh::{load_file, Part};
-use mft::plan::{Centre, CurveParams, PointParams, RasterParams, SpiralParams};
-use crate::krl::{robot_options, write_program, RobotArgs};
 use mft::path::Path;
+use mft::plan::{Centre, CurveParams, PointParams, RasterParams, SpiralParams};
 use std::io::IsTerminal;
 use std::path::{Path as FsPath, PathBuf};
 
@@ -16,7 +16,13 @@ fn load(mesh: &FsPath, load: &LoadArgs) -> Result<Part, String> {
 }
 
 /// Writes the path file, then the robot program when `--krl DIR` asks for one.
-fn finish(part: &Part, path: &Path, output: &OutputArgs, krl: Option<&FsPath>, robot: &RobotArgs) -> Result<(), String> {
+fn finish(
+    part: &Part,
+    path: &Path,
+    output: &OutputArgs,
+    krl: Option<&FsPath>,
+    robot: &RobotArgs,
+) -> Result<(), String> {
     // Bad robot options are refused before any file is written.
     let options = krl.map(|_| robot_options(robot)).transpose()?;
     output.write(path)?;
@@ -111,7 +117,9 @@ pub fn raster(a: &RasterArgs) -> Result<(), String> {
     };
     let path = if std::io::stderr().is_terminal() {
         // Progress on one line of the terminal, cleared when done.
-        let shown = mft::plan::raster_with_progress(&part, &params, &mut |f, stage| eprint!("\rplanning: {stage} ({:.0}%)   ", 100.0 * f));
+        let shown = mft::plan::raster_with_progress(&part, &params, &mut |f, stage| {
+            eprint!("\rplanning: {stage} ({:.0}%)   ", 100.0 * f)
+        });
         eprint!("\r{:40}\r", "");
         shown
     } else {
@@ -146,7 +154,9 @@ fn edge_distance(part: &Part, text: &str) -> Result<(usize, f64), String> {
     let d: f64 = d.trim().parse().map_err(|_| format!("--from {text:?}: {d:?} is not a distance"))?;
     let id = match edge.strip_prefix("near:") {
         Some(point) => edge_by_point(part, point).map_err(|e| format!("--from {text:?}: {e}"))?,
-        None => edge.trim().parse().map_err(|_| format!("--from {text:?}: {edge:?} is not an edge number or near:X,Y,Z"))?,
+        None => {
+            edge.trim().parse().map_err(|_| format!("--from {text:?}: {edge:?} is not an edge number or near:X,Y,Z"))?
+        }
     };
     Ok((id, d))
 }
@@ -173,7 +183,13 @@ pub struct SpiralArgs {
     /// The mesh file.
     pub mesh: PathBuf,
     /// The centre: a point on the part, mm.
-    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, conflicts_with = "hole", required_unless_present = "hole")]
+    #[arg(
+        long,
+        value_name = "X,Y,Z",
+        allow_hyphen_values = true,
+        conflicts_with = "hole",
+        required_unless_present = "hole"
+    )]
     pub center: Option<String>,
     /// The centre: the barycentre of hole N (as `mft info` numbers them).
     #[arg(long, value_name = "N")]

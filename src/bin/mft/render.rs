@@ -119,7 +119,11 @@ fn draw_passes(s: &mut String, view: &View, path: &Path) {
                 })
                 .collect();
             if pts.len() == 1 {
-                let _ = writeln!(s, r##"<circle cx="{}" r="5" fill="hsl({hue:.0},70%,40%)"/>"##, pts[0].replace(',', "\" cy=\""));
+                let _ = writeln!(
+                    s,
+                    r##"<circle cx="{}" r="5" fill="hsl({hue:.0},70%,40%)"/>"##,
+                    pts[0].replace(',', "\" cy=\"")
+                );
             } else {
                 let _ = writeln!(
                     s,

@@ -68,9 +68,7 @@ impl Format {
 /// ```
 pub fn read_bytes(bytes: &[u8], file: &str) -> Result<RawMesh, MeshError> {
     if bytes.is_empty() {
-        return Err(MeshError::Empty {
-            file: file.to_string(),
-        });
+        return Err(MeshError::Empty { file: file.to_string() });
     }
     let format = match Format::from_extension(file).or_else(|| Format::sniff(bytes)) {
         Some(format) => format,
@@ -87,9 +85,7 @@ pub fn read_bytes(bytes: &[u8], file: &str) -> Result<RawMesh, MeshError> {
 /// Reads a mesh from bytes in the given format; `file` names it in messages.
 pub fn read_bytes_as(bytes: &[u8], file: &str, format: Format) -> Result<RawMesh, MeshError> {
     if bytes.is_empty() {
-        return Err(MeshError::Empty {
-            file: file.to_string(),
-        });
+        return Err(MeshError::Empty { file: file.to_string() });
     }
     let source = Source { file };
     let mesh = match format {
@@ -97,21 +93,14 @@ pub fn read_bytes_as(bytes: &[u8], file: &str, format: Format) -> Result<RawMesh
         Format::Ply => ply::read(bytes, &source)?,
         Format::Obj => obj::read(bytes, &source)?,
     };
-    debug_assert!(mesh
-        .triangles
-        .iter()
-        .flatten()
-        .all(|&i| (i as usize) < mesh.positions.len()));
+    debug_assert!(mesh.triangles.iter().flatten().all(|&i| (i as usize) < mesh.positions.len()));
     Ok(mesh)
 }
 
 /// Reads a mesh file; the format comes from the extension, else the content.
 pub fn read_file(path: &Path) -> Result<RawMesh, MeshError> {
     let file = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| MeshError::Io {
-        file: file.clone(),
-        reason: e.to_string(),
-    })?;
+    let bytes = std::fs::read(path).map_err(|e| MeshError::Io { file: file.clone(), reason: e.to_string() })?;
     read_bytes(&bytes, &file)
 }
 
@@ -122,47 +111,27 @@ struct Source<'a> {
 
 impl Source<'_> {
     fn malformed(&self, reason: impl Into<String>) -> MeshError {
-        MeshError::Malformed {
-            file: self.file.to_string(),
-            reason: reason.into(),
-        }
+        MeshError::Malformed { file: self.file.to_string(), reason: reason.into() }
     }
 
     fn truncated(&self, reason: impl Into<String>) -> MeshError {
-        MeshError::Truncated {
-            file: self.file.to_string(),
-            reason: reason.into(),
-        }
+        MeshError::Truncated { file: self.file.to_string(), reason: reason.into() }
     }
 
     fn header_mismatch(&self, reason: impl Into<String>) -> MeshError {
-        MeshError::HeaderMismatch {
-            file: self.file.to_string(),
-            reason: reason.into(),
-        }
+        MeshError::HeaderMismatch { file: self.file.to_string(), reason: reason.into() }
     }
 
     fn non_finite(&self, at: impl Into<String>) -> MeshError {
-        MeshError::NonFinite {
-            file: self.file.to_string(),
-            at: at.into(),
-        }
+        MeshError::NonFinite { file: self.file.to_string(), at: at.into() }
     }
 
     fn index_out_of_range(&self, at: impl Into<String>, index: i64, vertices: usize) -> MeshError {
-        MeshError::IndexOutOfRange {
-            file: self.file.to_string(),
-            at: at.into(),
-            index,
-            vertices,
-        }
+        MeshError::IndexOutOfRange { file: self.file.to_string(), at: at.into(), index, vertices }
     }
 
     fn no_triangles(&self, facets: usize) -> MeshError {
-        MeshError::NoTriangles {
-            file: self.file.to_string(),
-            facets,
-        }
+        MeshError::NoTriangles { file: self.file.to_string(), facets }
     }
 
     /// `p` if all its coordinates are finite, else a `NonFinite` error at `at()`.
@@ -194,12 +163,7 @@ struct Tokens<'a> {
 
 impl<'a> Tokens<'a> {
     fn new(bytes: &'a [u8]) -> Self {
-        Tokens {
-            bytes,
-            pos: 0,
-            pos_line: 1,
-            token_line: 1,
-        }
+        Tokens { bytes, pos: 0, pos_line: 1, token_line: 1 }
     }
 
     /// Line of the last token returned (or 1 before any).
@@ -296,15 +260,9 @@ mod tests {
     #[test]
     fn empty_bytes_are_an_empty_file_error_for_every_format() {
         for format in [Format::Stl, Format::Ply, Format::Obj] {
-            assert_eq!(
-                read_bytes_as(b"", "e.x", format),
-                Err(MeshError::Empty { file: "e.x".into() })
-            );
+            assert_eq!(read_bytes_as(b"", "e.x", format), Err(MeshError::Empty { file: "e.x".into() }));
         }
-        assert_eq!(
-            read_bytes(b"", "e"),
-            Err(MeshError::Empty { file: "e".into() })
-        );
+        assert_eq!(read_bytes(b"", "e"), Err(MeshError::Empty { file: "e".into() }));
     }
 
     #[test]
@@ -324,18 +282,12 @@ mod tests {
     #[test]
     fn unknown_content_without_extension_is_an_unknown_format_error() {
         let err = read_bytes(b"hello world, not a mesh\n", "notes").unwrap_err();
-        assert!(
-            matches!(&err, MeshError::UnknownFormat { file, .. } if file == "notes"),
-            "{err}"
-        );
+        assert!(matches!(&err, MeshError::UnknownFormat { file, .. } if file == "notes"), "{err}");
     }
 
     #[test]
     fn missing_file_is_an_io_error_naming_it() {
         let err = read_file(Path::new("/nonexistent/part.stl")).unwrap_err();
-        assert!(
-            matches!(&err, MeshError::Io { file, .. } if file == "/nonexistent/part.stl"),
-            "{err}"
-        );
+        assert!(matches!(&err, MeshError::Io { file, .. } if file == "/nonexistent/part.stl"), "{err}");
     }
 }

@@ -8,8 +8,8 @@ use glam::DVec3;
 
 /// Statements an OBJ file may start a line with (for sniffing).
 const KEYWORDS: &[&[u8]] = &[
-    b"v", b"vt", b"vn", b"vp", b"f", b"l", b"p", b"o", b"g", b"s", b"usemtl", b"mtllib", b"cstype",
-    b"deg", b"curv", b"surf", b"parm", b"end", b"mg",
+    b"v", b"vt", b"vn", b"vp", b"f", b"l", b"p", b"o", b"g", b"s", b"usemtl", b"mtllib", b"cstype", b"deg", b"curv",
+    b"surf", b"parm", b"end", b"mg",
 ];
 
 /// The lines of a file without their end (`\n` or `\r\n`), numbered from 1,
@@ -22,8 +22,7 @@ fn lines(bytes: &[u8]) -> impl Iterator<Item = (usize, &[u8])> {
 }
 
 fn words(line: &[u8]) -> impl Iterator<Item = &[u8]> {
-    line.split(|b| b.is_ascii_whitespace())
-        .filter(|w| !w.is_empty())
+    line.split(|b| b.is_ascii_whitespace()).filter(|w| !w.is_empty())
 }
 
 /// True if the first lines are text statements of OBJ and one is a `v`.
@@ -33,11 +32,7 @@ pub(super) fn looks_like_obj(bytes: &[u8]) -> bool {
         Some(end) if window.len() < bytes.len() => &window[..end],
         _ => window,
     };
-    if std::str::from_utf8(complete).is_err()
-        || complete
-            .iter()
-            .any(|&b| b < 0x20 && !b.is_ascii_whitespace())
-    {
+    if std::str::from_utf8(complete).is_err() || complete.iter().any(|&b| b < 0x20 && !b.is_ascii_whitespace()) {
         return false;
     }
     let mut has_vertex = false;
@@ -54,13 +49,8 @@ pub(super) fn looks_like_obj(bytes: &[u8]) -> bool {
 
 /// Reads an OBJ file. Positive indices may refer to vertices defined later.
 pub(super) fn read(bytes: &[u8], source: &Source) -> Result<RawMesh, MeshError> {
-    let vertex_lines = lines(bytes)
-        .filter(|(_, line)| words(line).next() == Some(b"v"))
-        .count();
-    let mut mesh = RawMesh {
-        positions: Vec::with_capacity(vertex_lines),
-        triangles: Vec::new(),
-    };
+    let vertex_lines = lines(bytes).filter(|(_, line)| words(line).next() == Some(b"v")).count();
+    let mut mesh = RawMesh { positions: Vec::with_capacity(vertex_lines), triangles: Vec::new() };
     let mut polygon = Vec::new();
     let mut faces = 0;
     for (n, line) in lines(bytes) {
@@ -70,18 +60,10 @@ pub(super) fn read(bytes: &[u8], source: &Source) -> Result<RawMesh, MeshError> 
             Some(b"f") => {
                 polygon.clear();
                 for word in words {
-                    polygon.push(read_index(
-                        word,
-                        n,
-                        mesh.positions.len(),
-                        vertex_lines,
-                        source,
-                    )?);
+                    polygon.push(read_index(word, n, mesh.positions.len(), vertex_lines, source)?);
                 }
                 if polygon.len() < 3 {
-                    return Err(
-                        source.malformed(format!("line {n}: a face needs at least 3 vertices"))
-                    );
+                    return Err(source.malformed(format!("line {n}: a face needs at least 3 vertices")));
                 }
                 push_fan(&mut mesh.triangles, &polygon);
                 faces += 1;
@@ -96,36 +78,21 @@ pub(super) fn read(bytes: &[u8], source: &Source) -> Result<RawMesh, MeshError> 
 }
 
 /// `v x y z [w]` (some writers add r g b): the first three numbers.
-fn read_vertex<'a>(
-    mut words: impl Iterator<Item = &'a [u8]>,
-    n: usize,
-    source: &Source,
-) -> Result<DVec3, MeshError> {
+fn read_vertex<'a>(mut words: impl Iterator<Item = &'a [u8]>, n: usize, source: &Source) -> Result<DVec3, MeshError> {
     let mut p = [0.0; 3];
     for c in &mut p {
-        let word = words
-            .next()
-            .ok_or_else(|| source.malformed(format!("line {n}: a vertex needs 3 coordinates")))?;
-        *c = parse_f64(word).ok_or_else(|| {
-            source.malformed(format!("line {n}: `{}` is not a number", show(word)))
-        })?;
+        let word = words.next().ok_or_else(|| source.malformed(format!("line {n}: a vertex needs 3 coordinates")))?;
+        *c = parse_f64(word).ok_or_else(|| source.malformed(format!("line {n}: `{}` is not a number", show(word))))?;
     }
     source.finite(DVec3::from(p), || format!("line {n}"))
 }
 
 /// The vertex of one face corner `a`, `a/b`, `a//c` or `a/b/c`, 0-based.
 /// Negative indices count back from the `defined` vertices so far.
-fn read_index(
-    word: &[u8],
-    n: usize,
-    defined: usize,
-    total: usize,
-    source: &Source,
-) -> Result<u32, MeshError> {
+fn read_index(word: &[u8], n: usize, defined: usize, total: usize, source: &Source) -> Result<u32, MeshError> {
     let first = word.split(|&b| b == b'/').next().unwrap_or(word);
-    let index = parse_i64(first).ok_or_else(|| {
-        source.malformed(format!("line {n}: `{}` is not a vertex index", show(word)))
-    })?;
+    let index = parse_i64(first)
+        .ok_or_else(|| source.malformed(format!("line {n}: `{}` is not a vertex index", show(word))))?;
     let resolved = match index {
         0 => return Err(source.malformed(format!("line {n}: vertex index 0 (OBJ counts from 1)"))),
         i if i > 0 => i - 1,
@@ -148,20 +115,13 @@ mod tests {
         let text = b"# cube corner\r\nmtllib a.mtl\r\no part\r\nv 0 0 0\r\nv 1 0 0 1.0\r\nv 1 1 0\r\nv 0 1 0 0.5 0.5 0.5\r\nvt 0 0\r\nvn 0 0 1\r\ng top\r\nusemtl steel\r\ns off\r\nf 1 2 3\r\nf 1/1 3/1 4/1\r\nf 1//1 2//1 3//1\r\nf -4/1/1 -2/1/1 -1/1/1 # trailing comment\r\n";
         let mesh = read_bytes(text, "c.obj").unwrap();
         assert_eq!(mesh.positions.len(), 4);
-        assert_eq!(
-            mesh.triangles,
-            vec![[0, 1, 2], [0, 2, 3], [0, 1, 2], [0, 2, 3]]
-        );
+        assert_eq!(mesh.triangles, vec![[0, 1, 2], [0, 2, 3], [0, 1, 2], [0, 2, 3]]);
         assert_eq!(Format::sniff(text), Some(Format::Obj));
     }
 
     #[test]
     fn polygon_is_fan_triangulated_and_forward_references_are_allowed() {
-        let mesh = read_bytes(
-            b"f 1 2 3 4 5\nv 0 0 0\nv 1 0 0\nv 2 1 0\nv 1 2 0\nv 0 1 0\n",
-            "p.obj",
-        )
-        .unwrap();
+        let mesh = read_bytes(b"f 1 2 3 4 5\nv 0 0 0\nv 1 0 0\nv 2 1 0\nv 1 2 0\nv 0 1 0\n", "p.obj").unwrap();
         assert_eq!(mesh.triangles, vec![[0, 1, 2], [0, 2, 3], [0, 3, 4]]);
     }
 
@@ -170,33 +130,17 @@ mod tests {
         let err = read_bytes(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "r.obj").unwrap_err();
         assert_eq!(
             err,
-            MeshError::IndexOutOfRange {
-                file: "r.obj".into(),
-                at: "line 4".into(),
-                index: 4,
-                vertices: 3
-            }
+            MeshError::IndexOutOfRange { file: "r.obj".into(), at: "line 4".into(), index: 4, vertices: 3 }
         );
         let err = read_bytes(b"v 0 0 0\nv 1 0 0\nf -1 -2 -3\nv 0 1 0\n", "n.obj").unwrap_err();
         assert_eq!(
             err,
-            MeshError::IndexOutOfRange {
-                file: "n.obj".into(),
-                at: "line 3".into(),
-                index: -3,
-                vertices: 2
-            }
+            MeshError::IndexOutOfRange { file: "n.obj".into(), at: "line 3".into(), index: -3, vertices: 2 }
         );
         let err = read_bytes(b"v 0 0 0\nf 0 1 1\n", "z.obj").unwrap_err();
-        assert_eq!(
-            err.to_string(),
-            "z.obj: line 2: vertex index 0 (OBJ counts from 1)"
-        );
+        assert_eq!(err.to_string(), "z.obj: line 2: vertex index 0 (OBJ counts from 1)");
         let err = read_bytes(b"v 0 0 0\nv 1 0 0\nf 1 2\n", "two.obj").unwrap_err();
-        assert_eq!(
-            err.to_string(),
-            "two.obj: line 3: a face needs at least 3 vertices"
-        );
+        assert_eq!(err.to_string(), "two.obj: line 3: a face needs at least 3 vertices");
     }
 
     #[test]
@@ -207,27 +151,15 @@ mod tests {
         );
         assert_eq!(
             read_bytes(b"\nv 0 inf 0\n", "i.obj").unwrap_err(),
-            MeshError::NonFinite {
-                file: "i.obj".into(),
-                at: "line 2".into()
-            }
+            MeshError::NonFinite { file: "i.obj".into(), at: "line 2".into() }
         );
-        assert_eq!(
-            read_bytes(b"v 0 x 0\n", "x.obj").unwrap_err().to_string(),
-            "x.obj: line 1: `x` is not a number"
-        );
+        assert_eq!(read_bytes(b"v 0 x 0\n", "x.obj").unwrap_err().to_string(), "x.obj: line 1: `x` is not a number");
     }
 
     #[test]
     fn vertices_without_faces_have_no_triangles() {
         let err = read_bytes(b"v 0 0 0\nv 1 0 0\nl 1 2\n", "l.obj").unwrap_err();
-        assert_eq!(
-            err,
-            MeshError::NoTriangles {
-                file: "l.obj".into(),
-                facets: 0
-            }
-        );
+        assert_eq!(err, MeshError::NoTriangles { file: "l.obj".into(), facets: 0 });
     }
 
     #[test]

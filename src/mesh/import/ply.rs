@@ -60,11 +60,7 @@ impl Scalar {
         macro_rules! num {
             ($t:ty) => {{
                 let a = b.try_into().expect("slice of the type's size");
-                (if big {
-                    <$t>::from_be_bytes(a)
-                } else {
-                    <$t>::from_le_bytes(a)
-                }) as f64
+                (if big { <$t>::from_be_bytes(a) } else { <$t>::from_le_bytes(a) }) as f64
             }};
         }
         match self {
@@ -123,9 +119,7 @@ impl Element {
     }
 
     fn property(&self, names: &[&str]) -> Option<usize> {
-        self.properties
-            .iter()
-            .position(|p| names.contains(&p.name.as_str()))
+        self.properties.iter().position(|p| names.contains(&p.name.as_str()))
     }
 }
 
@@ -145,25 +139,12 @@ pub(super) fn read(bytes: &[u8], source: &Source) -> Result<RawMesh, MeshError> 
     check_counts(&header, bytes.len() - header.body, source)?;
     match header.encoding {
         Encoding::Ascii => {
-            let tokens = Tokens {
-                bytes,
-                pos: header.body,
-                pos_line: header.body_line,
-                token_line: header.body_line,
-            };
+            let tokens = Tokens { bytes, pos: header.body, pos_line: header.body_line, token_line: header.body_line };
             read_elements(&header, &mut AsciiValues { tokens }, source)
         }
         Encoding::LittleEndian | Encoding::BigEndian => {
             let big = header.encoding == Encoding::BigEndian;
-            read_elements(
-                &header,
-                &mut BinaryValues {
-                    bytes,
-                    pos: header.body,
-                    big,
-                },
-                source,
-            )
+            read_elements(&header, &mut BinaryValues { bytes, pos: header.body, big }, source)
         }
     }
 }
@@ -188,12 +169,7 @@ fn parse_header(bytes: &[u8], source: &Source) -> Result<Header, MeshError> {
         let line = std::str::from_utf8(raw)
             .map_err(|_| source.malformed(format!("line {line_no}: header line is not text")))?
             .trim_end_matches('\r');
-        let bad = |what: &str| {
-            source.malformed(format!(
-                "line {line_no}: {what}: `{}`",
-                show(line.as_bytes())
-            ))
-        };
+        let bad = |what: &str| source.malformed(format!("line {line_no}: {what}: `{}`", show(line.as_bytes())));
         let words: Vec<&str> = line.split_ascii_whitespace().collect();
         if line_no == 1 {
             if line.trim_end() != "ply" {
@@ -214,18 +190,11 @@ fn parse_header(bytes: &[u8], source: &Source) -> Result<Header, MeshError> {
             }
             ["element", name, count] => {
                 let count = count.parse().map_err(|_| bad("bad element count"))?;
-                elements.push(Element {
-                    name: name.to_string(),
-                    count,
-                    properties: Vec::new(),
-                });
+                elements.push(Element { name: name.to_string(), count, properties: Vec::new() });
             }
             ["property", rest @ ..] => {
-                let element = elements
-                    .last_mut()
-                    .ok_or_else(|| bad("property before any element"))?;
-                let scalar =
-                    |name: &str| Scalar::parse(name).ok_or_else(|| bad("unknown property type"));
+                let element = elements.last_mut().ok_or_else(|| bad("property before any element"))?;
+                let scalar = |name: &str| Scalar::parse(name).ok_or_else(|| bad("unknown property type"));
                 let (kind, name) = match rest {
                     ["list", count, item, name] => {
                         let count = scalar(count)?;
@@ -237,22 +206,14 @@ fn parse_header(bytes: &[u8], source: &Source) -> Result<Header, MeshError> {
                     [t, name] => (Kind::Scalar(scalar(t)?), name),
                     _ => return Err(bad("bad property line")),
                 };
-                element.properties.push(Property {
-                    name: name.to_string(),
-                    kind,
-                });
+                element.properties.push(Property { name: name.to_string(), kind });
             }
             ["end_header"] => break,
             _ => return Err(bad("unknown header line")),
         }
     }
     let encoding = encoding.ok_or_else(|| source.malformed("the header has no `format` line"))?;
-    Ok(Header {
-        encoding,
-        elements,
-        body: pos,
-        body_line: line_no + 1,
-    })
+    Ok(Header { encoding, elements, body: pos, body_line: line_no + 1 })
 }
 
 /// Checks the header's counts against the bytes there are, before anything
@@ -268,17 +229,9 @@ fn check_counts(header: &Header, available: usize, source: &Source) -> Result<()
         needed += e.count as u128 * per_item;
     }
     // The last ascii value needs no separator after it.
-    let needed = if header.encoding == Encoding::Ascii {
-        needed.saturating_sub(1)
-    } else {
-        needed
-    };
+    let needed = if header.encoding == Encoding::Ascii { needed.saturating_sub(1) } else { needed };
     if needed > available as u128 {
-        let counts: Vec<String> = header
-            .elements
-            .iter()
-            .map(|e| format!("{} {}", e.count, e.name))
-            .collect();
+        let counts: Vec<String> = header.elements.iter().map(|e| format!("{} {}", e.count, e.name)).collect();
         return Err(source.header_mismatch(format!(
             "{} need at least {needed} bytes of data, the file has {available} after the header",
             counts.join(", ")
@@ -317,10 +270,7 @@ struct BinaryValues<'a> {
 
 impl BinaryValues<'_> {
     fn take(&mut self, n: usize) -> Result<&[u8], ValueError> {
-        let b = self
-            .bytes
-            .get(self.pos..self.pos.checked_add(n).ok_or(ValueError::End)?)
-            .ok_or(ValueError::End)?;
+        let b = self.bytes.get(self.pos..self.pos.checked_add(n).ok_or(ValueError::End)?).ok_or(ValueError::End)?;
         self.pos += n;
         Ok(b)
     }
@@ -334,9 +284,7 @@ impl Values for BinaryValues<'_> {
 
     fn integer(&mut self, t: Scalar) -> Result<i64, ValueError> {
         if !t.is_integer() {
-            return Err(ValueError::Bad(format!(
-                "{t:?} value where an integer type is needed"
-            )));
+            return Err(ValueError::Bad(format!("{t:?} value where an integer type is needed")));
         }
         Ok(self.scalar(t)? as i64)
     }
@@ -371,19 +319,13 @@ impl Values for AsciiValues<'_> {
     /// as a binary file would store it.
     fn scalar(&mut self, t: Scalar) -> Result<f64, ValueError> {
         let token = self.token()?;
-        let value = parse_f64(token)
-            .ok_or_else(|| ValueError::Bad(format!("`{}` is not a number", show(token))))?;
-        Ok(if t == Scalar::F32 {
-            value as f32 as f64
-        } else {
-            value
-        })
+        let value = parse_f64(token).ok_or_else(|| ValueError::Bad(format!("`{}` is not a number", show(token))))?;
+        Ok(if t == Scalar::F32 { value as f32 as f64 } else { value })
     }
 
     fn integer(&mut self, _t: Scalar) -> Result<i64, ValueError> {
         let token = self.token()?;
-        parse_i64(token)
-            .ok_or_else(|| ValueError::Bad(format!("`{}` is not an integer", show(token))))
+        parse_i64(token).ok_or_else(|| ValueError::Bad(format!("`{}` is not an integer", show(token))))
     }
 
     fn skip_fixed(&mut self, items: u64, _size: usize, values: usize) -> Result<(), ValueError> {
@@ -399,11 +341,7 @@ impl Values for AsciiValues<'_> {
 
     fn leftover(&mut self) -> Option<String> {
         let token = self.tokens.next_token()?;
-        Some(format!(
-            "line {}: `{}` after the last element",
-            self.tokens.line(),
-            show(token)
-        ))
+        Some(format!("line {}: `{}` after the last element", self.tokens.line(), show(token)))
     }
 }
 
@@ -424,11 +362,7 @@ fn role(element: &Element, source: &Source) -> Result<Role, MeshError> {
                 *slot = element
                     .property(&[axis])
                     .filter(|&k| matches!(element.properties[k].kind, Kind::Scalar(_)))
-                    .ok_or_else(|| {
-                        source.malformed(format!(
-                            "the vertex element has no scalar property `{axis}`"
-                        ))
-                    })?;
+                    .ok_or_else(|| source.malformed(format!("the vertex element has no scalar property `{axis}`")))?;
             }
             Ok(Role::Vertex(xyz))
         }
@@ -446,31 +380,15 @@ fn role(element: &Element, source: &Source) -> Result<Role, MeshError> {
 }
 
 /// Reads all elements, keeping vertex positions and face polygons.
-fn read_elements(
-    header: &Header,
-    values: &mut impl Values,
-    source: &Source,
-) -> Result<RawMesh, MeshError> {
-    let vertices = header
-        .elements
-        .iter()
-        .find(|e| e.name == "vertex")
-        .map_or(0, |e| e.count);
-    if header
-        .elements
-        .iter()
-        .filter(|e| e.name == "vertex")
-        .count()
-        > 1
-    {
+fn read_elements(header: &Header, values: &mut impl Values, source: &Source) -> Result<RawMesh, MeshError> {
+    let vertices = header.elements.iter().find(|e| e.name == "vertex").map_or(0, |e| e.count);
+    if header.elements.iter().filter(|e| e.name == "vertex").count() > 1 {
         return Err(source.malformed("more than one vertex element"));
     }
     let vertices = usize::try_from(vertices)
         .ok()
         .filter(|&n| n <= u32::MAX as usize)
-        .ok_or_else(|| {
-            source.malformed(format!("{vertices} vertices do not fit 32-bit indices"))
-        })?;
+        .ok_or_else(|| source.malformed(format!("{vertices} vertices do not fit 32-bit indices")))?;
     let mut mesh = RawMesh::default();
     let mut facets = 0;
     for element in &header.elements {
@@ -482,19 +400,14 @@ fn read_elements(
                 element.count,
                 values.place()
             )),
-            ValueError::Bad(what) => source.malformed(format!(
-                "{} {item}, {}: {what}",
-                element.name,
-                values.place()
-            )),
+            ValueError::Bad(what) => source.malformed(format!("{} {item}, {}: {what}", element.name, values.place())),
         };
         match role(element, source)? {
             Role::Vertex(xyz) => {
                 mesh.positions.reserve_exact(vertices);
                 for i in 0..element.count {
                     let p = read_vertex(element, xyz, values).map_err(|e| stop(e, i, &*values))?;
-                    mesh.positions
-                        .push(source.finite(p, || format!("vertex {i} ({})", values.place()))?);
+                    mesh.positions.push(source.finite(p, || format!("vertex {i} ({})", values.place()))?);
                 }
             }
             Role::Face(list) => {
@@ -503,9 +416,7 @@ fn read_elements(
                 for i in 0..element.count {
                     read_face(element, list, values, &mut polygon, vertices)
                         .map_err(|e| stop(e, i, &*values))?
-                        .map_err(|index| {
-                            source.index_out_of_range(format!("face {i}"), index, vertices)
-                        })?;
+                        .map_err(|index| source.index_out_of_range(format!("face {i}"), index, vertices))?;
                     push_fan(&mut mesh.triangles, &polygon);
                     facets += 1;
                 }
@@ -523,11 +434,7 @@ fn read_elements(
 }
 
 /// One vertex item: its x, y, z; other properties skipped.
-fn read_vertex(
-    element: &Element,
-    xyz: [usize; 3],
-    values: &mut impl Values,
-) -> Result<DVec3, ValueError> {
+fn read_vertex(element: &Element, xyz: [usize; 3], values: &mut impl Values) -> Result<DVec3, ValueError> {
     let mut p = [0.0; 3];
     for (k, property) in element.properties.iter().enumerate() {
         match property.kind {
@@ -615,8 +522,7 @@ mod tests {
 
     #[test]
     fn ascii_quad_is_fan_triangulated() {
-        let mesh =
-            read_bytes(&ascii("0 0 0\n1 0 0\n1 1 0\n0 1 0.5\n4 0 1 2 3\n"), "q.ply").unwrap();
+        let mesh = read_bytes(&ascii("0 0 0\n1 0 0\n1 1 0\n0 1 0.5\n4 0 1 2 3\n"), "q.ply").unwrap();
         assert_eq!(mesh.triangles, vec![[0, 1, 2], [0, 2, 3]]);
         assert_eq!(mesh.positions[3], DVec3::new(0.0, 1.0, 0.5));
     }
@@ -647,11 +553,7 @@ mod tests {
         let mesh = read_bytes(&bytes, "be.ply").unwrap();
         assert_eq!(
             mesh.positions,
-            vec![
-                DVec3::new(0.5, 0.0, 1.0),
-                DVec3::new(2.0, -3.0, 1.0),
-                DVec3::new(0.0, 7.0, -2.5)
-            ]
+            vec![DVec3::new(0.5, 0.0, 1.0), DVec3::new(2.0, -3.0, 1.0), DVec3::new(0.0, 7.0, -2.5)]
         );
         assert_eq!(mesh.triangles, vec![[2, 1, 0]]);
     }
@@ -662,10 +564,7 @@ mod tests {
         let mut bytes = text.as_bytes().to_vec();
         bytes.extend([0u8; 64]);
         let err = read_bytes(&bytes, "huge.ply").unwrap_err();
-        assert!(
-            matches!(&err, MeshError::HeaderMismatch { file, .. } if file == "huge.ply"),
-            "{err}"
-        );
+        assert!(matches!(&err, MeshError::HeaderMismatch { file, .. } if file == "huge.ply"), "{err}");
         let err = read_bytes(&ascii("0 0 0\n"), "few.ply").unwrap_err();
         assert!(matches!(err, MeshError::HeaderMismatch { .. }), "{err}");
     }
@@ -678,10 +577,7 @@ mod tests {
         bytes.push(200); // a 200-gon, with no indices after it
         bytes.extend([0u8; 3]);
         let err = read_bytes(&bytes, "cut.ply").unwrap_err();
-        assert!(
-            matches!(&err, MeshError::Truncated { file, .. } if file == "cut.ply"),
-            "{err}"
-        );
+        assert!(matches!(&err, MeshError::Truncated { file, .. } if file == "cut.ply"), "{err}");
         assert!(err.to_string().contains("face 0"), "{err}");
     }
 
@@ -690,32 +586,16 @@ mod tests {
         let err = read_bytes(&ascii("0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 4\n"), "r.ply").unwrap_err();
         assert_eq!(
             err,
-            MeshError::IndexOutOfRange {
-                file: "r.ply".into(),
-                at: "face 0".into(),
-                index: 4,
-                vertices: 4
-            }
+            MeshError::IndexOutOfRange { file: "r.ply".into(), at: "face 0".into(), index: 4, vertices: 4 }
         );
-        let err =
-            read_bytes(&ascii("0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 -1 2\n"), "n.ply").unwrap_err();
-        assert!(
-            matches!(err, MeshError::IndexOutOfRange { index: -1, .. }),
-            "{err}"
-        );
+        let err = read_bytes(&ascii("0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 -1 2\n"), "n.ply").unwrap_err();
+        assert!(matches!(err, MeshError::IndexOutOfRange { index: -1, .. }), "{err}");
     }
 
     #[test]
     fn nan_coordinate_is_an_error_with_the_vertex_and_line() {
-        let err =
-            read_bytes(&ascii("0 0 0\n1 nan 0\n1 1 0\n0 1 0\n3 0 1 2\n"), "nan.ply").unwrap_err();
-        assert_eq!(
-            err,
-            MeshError::NonFinite {
-                file: "nan.ply".into(),
-                at: "vertex 1 (line 12)".into()
-            }
-        );
+        let err = read_bytes(&ascii("0 0 0\n1 nan 0\n1 1 0\n0 1 0\n3 0 1 2\n"), "nan.ply").unwrap_err();
+        assert_eq!(err, MeshError::NonFinite { file: "nan.ply".into(), at: "vertex 1 (line 12)".into() });
     }
 
     #[test]
@@ -723,51 +603,26 @@ mod tests {
         let cloud = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n";
         assert_eq!(
             read_bytes(cloud.as_bytes(), "c.ply").unwrap_err(),
-            MeshError::NoTriangles {
-                file: "c.ply".into(),
-                facets: 0
-            }
+            MeshError::NoTriangles { file: "c.ply".into(), facets: 0 }
         );
         let err = read_bytes(&ascii("0 0 0\n1 0 0\n1 1 0\n0 1 0\n2 0 1\n"), "d.ply").unwrap_err();
-        assert_eq!(
-            err,
-            MeshError::NoTriangles {
-                file: "d.ply".into(),
-                facets: 1
-            }
-        );
+        assert_eq!(err, MeshError::NoTriangles { file: "d.ply".into(), facets: 1 });
     }
 
     #[test]
     fn header_errors_are_malformed_with_the_line() {
         let cases = [
-            (
-                "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n1\n",
-                "no scalar property `y`",
-            ),
-            (
-                "ply\nformat utf9 1.0\nend_header\n",
-                "line 2: unknown format",
-            ),
-            (
-                "ply\nformat ascii 1.0\nproperty float x\nend_header\n",
-                "line 3: property before any element",
-            ),
-            (
-                "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n",
-                "line 4: unknown property type",
-            ),
+            ("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n1\n", "no scalar property `y`"),
+            ("ply\nformat utf9 1.0\nend_header\n", "line 2: unknown format"),
+            ("ply\nformat ascii 1.0\nproperty float x\nend_header\n", "line 3: property before any element"),
+            ("ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n", "line 4: unknown property type"),
             ("ply\nelement vertex 0\nend_header\n", "no `format` line"),
         ];
         for (text, expected) in cases {
             let err = read_bytes(text.as_bytes(), "h.ply").unwrap_err();
-            assert!(
-                matches!(err, MeshError::Malformed { .. }) && err.to_string().contains(expected),
-                "{err}"
-            );
+            assert!(matches!(err, MeshError::Malformed { .. }) && err.to_string().contains(expected), "{err}");
         }
-        let err =
-            read_bytes(b"ply\nformat ascii 1.0\nelement vertex 3\n", "nohead.ply").unwrap_err();
+        let err = read_bytes(b"ply\nformat ascii 1.0\nelement vertex 3\n", "nohead.ply").unwrap_err();
         assert!(matches!(err, MeshError::Truncated { .. }), "{err}");
     }
 
@@ -781,12 +636,8 @@ mod tests {
 
     #[test]
     fn data_after_the_last_element_is_a_header_mismatch() {
-        let err =
-            read_bytes(&ascii("0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n7\n"), "x.ply").unwrap_err();
-        assert_eq!(
-            err.to_string(),
-            "x.ply: header does not match the file size: line 16: `7` after the last element"
-        );
+        let err = read_bytes(&ascii("0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n7\n"), "x.ply").unwrap_err();
+        assert_eq!(err.to_string(), "x.ply: header does not match the file size: line 16: `7` after the last element");
         assert_eq!(Format::sniff(&ascii("")), Some(Format::Ply));
     }
 }

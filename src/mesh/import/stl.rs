@@ -17,17 +17,13 @@ fn header_count(bytes: &[u8]) -> Option<u32> {
 
 /// True if the size is exactly what the binary header's facet count implies.
 pub(super) fn is_binary(bytes: &[u8]) -> bool {
-    header_count(bytes)
-        .is_some_and(|n| HEADER as u64 + FACET as u64 * n as u64 == bytes.len() as u64)
+    header_count(bytes).is_some_and(|n| HEADER as u64 + FACET as u64 * n as u64 == bytes.len() as u64)
 }
 
 /// True if the file starts (after whitespace) with `solid` and its first
 /// bytes are text: no NUL or other control bytes, as binary data has.
 pub(super) fn looks_ascii(bytes: &[u8]) -> bool {
-    let start = bytes
-        .iter()
-        .position(|b| !b.is_ascii_whitespace())
-        .unwrap_or(bytes.len());
+    let start = bytes.iter().position(|b| !b.is_ascii_whitespace()).unwrap_or(bytes.len());
     let head = &bytes[start..];
     let starts_with_solid = head.len() >= 5 && head[..5].eq_ignore_ascii_case(b"solid");
     starts_with_solid && is_text(bytes)
@@ -48,9 +44,10 @@ pub(super) fn read(bytes: &[u8], source: &Source) -> Result<RawMesh, MeshError> 
         return read_ascii(bytes, source);
     }
     match header_count(bytes) {
-        _ if is_text(bytes) => Err(source.malformed(
-            "not STL: text that does not start with `solid`, and its size does not fit a binary STL",
-        )),
+        _ if is_text(bytes) => {
+            Err(source
+                .malformed("not STL: text that does not start with `solid`, and its size does not fit a binary STL"))
+        }
         None => Err(source.truncated(format!(
             "{} bytes: not ASCII STL (no leading `solid`) and shorter than the 84-byte binary STL header",
             bytes.len()
@@ -72,34 +69,24 @@ fn read_binary(bytes: &[u8], source: &Source) -> Result<RawMesh, MeshError> {
         return Err(source.no_triangles(0));
     }
     if facets > u32::MAX as usize / 3 {
-        return Err(source.malformed(format!(
-            "{facets} facets need more vertex indices than 32 bits hold"
-        )));
+        return Err(source.malformed(format!("{facets} facets need more vertex indices than 32 bits hold")));
     }
     let mut positions = Vec::with_capacity(3 * facets);
     for facet in bytes[HEADER..].chunks_exact(FACET) {
         let corners: &[u8; 36] = facet[12..48].try_into().expect("a facet is 50 bytes");
         for corner in corners.chunks_exact(12) {
-            let c = |k: usize| {
-                f32::from_le_bytes([corner[k], corner[k + 1], corner[k + 2], corner[k + 3]]) as f64
-            };
+            let c = |k: usize| f32::from_le_bytes([corner[k], corner[k + 1], corner[k + 2], corner[k + 3]]) as f64;
             positions.push(DVec3::new(c(0), c(4), c(8)));
         }
     }
     if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
         let (f, v) = (i / 3, i % 3);
-        return Err(source.non_finite(format!(
-            "facet {f} vertex {v} (byte offset {})",
-            HEADER + FACET * f + 12 + 12 * v
-        )));
+        return Err(
+            source.non_finite(format!("facet {f} vertex {v} (byte offset {})", HEADER + FACET * f + 12 + 12 * v))
+        );
     }
-    let triangles = (0..facets as u32)
-        .map(|f| [3 * f, 3 * f + 1, 3 * f + 2])
-        .collect();
-    Ok(RawMesh {
-        positions,
-        triangles,
-    })
+    let triangles = (0..facets as u32).map(|f| [3 * f, 3 * f + 1, 3 * f + 2]).collect();
+    Ok(RawMesh { positions, triangles })
 }
 
 /// ASCII STL: one or more `solid … endsolid` blocks of
@@ -109,11 +96,7 @@ fn read_ascii(bytes: &[u8], source: &Source) -> Result<RawMesh, MeshError> {
     let mut mesh = RawMesh::default();
     while let Some(token) = tokens.next_token() {
         if !token.eq_ignore_ascii_case(b"solid") {
-            return Err(source.malformed(format!(
-                "line {}: expected `solid`, found `{}`",
-                tokens.line(),
-                show(token)
-            )));
+            return Err(source.malformed(format!("line {}: expected `solid`, found `{}`", tokens.line(), show(token))));
         }
         let solid_line = tokens.line();
         tokens.skip_line();
@@ -126,17 +109,10 @@ fn read_ascii(bytes: &[u8], source: &Source) -> Result<RawMesh, MeshError> {
 }
 
 /// The facets of one solid, up to and including its `endsolid` line.
-fn read_solid(
-    tokens: &mut Tokens,
-    solid_line: usize,
-    mesh: &mut RawMesh,
-    source: &Source,
-) -> Result<(), MeshError> {
+fn read_solid(tokens: &mut Tokens, solid_line: usize, mesh: &mut RawMesh, source: &Source) -> Result<(), MeshError> {
     loop {
         let Some(token) = tokens.next_token() else {
-            return Err(
-                source.truncated(format!("the solid at line {solid_line} has no `endsolid`"))
-            );
+            return Err(source.truncated(format!("the solid at line {solid_line} has no `endsolid`")));
         };
         if token.eq_ignore_ascii_case(b"endsolid") {
             tokens.skip_line();
@@ -162,11 +138,7 @@ fn read_facet(tokens: &mut Tokens, mesh: &mut RawMesh, source: &Source) -> Resul
         if token.eq_ignore_ascii_case(word.as_bytes()) {
             Ok(())
         } else {
-            Err(source.malformed(format!(
-                "line {}: expected `{word}`, found `{}`",
-                tokens.line(),
-                show(token)
-            )))
+            Err(source.malformed(format!("line {}: expected `{word}`, found `{}`", tokens.line(), show(token))))
         }
     };
     let mut token = tokens.next_token().ok_or_else(ended)?;
@@ -202,21 +174,14 @@ fn read_facet(tokens: &mut Tokens, mesh: &mut RawMesh, source: &Source) -> Resul
         for c in &mut p {
             let token = tokens.next_token().ok_or_else(ended)?;
             *c = parse_f64(token).ok_or_else(|| {
-                source.malformed(format!(
-                    "line {}: `{}` is not a number",
-                    tokens.line(),
-                    show(token)
-                ))
+                source.malformed(format!("line {}: `{}` is not a number", tokens.line(), show(token)))
             })?;
         }
-        mesh.positions
-            .push(source.finite(DVec3::from(p), || format!("line {line}"))?);
+        mesh.positions.push(source.finite(DVec3::from(p), || format!("line {line}"))?);
     }
     let corners = mesh.positions.len() - first;
     if corners != 3 {
-        return Err(source.malformed(format!(
-            "the facet at line {facet_line} has {corners} vertices, not 3"
-        )));
+        return Err(source.malformed(format!("the facet at line {facet_line} has {corners} vertices, not 3")));
     }
     if mesh.positions.len() > u32::MAX as usize {
         return Err(source.malformed("more vertices than 32-bit indices hold"));
@@ -270,10 +235,7 @@ mod tests {
     fn ascii_facet_with_four_vertices_names_its_line() {
         let text = b"solid q\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\nendloop\nendfacet\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid q\n";
         let err = read_bytes(text, "quad.stl").unwrap_err();
-        assert_eq!(
-            err.to_string(),
-            "quad.stl: the facet at line 9 has 4 vertices, not 3"
-        );
+        assert_eq!(err.to_string(), "quad.stl: the facet at line 9 has 4 vertices, not 3");
     }
 
     #[test]
@@ -282,10 +244,7 @@ mod tests {
         let err = read_bytes(text, "cut.stl").unwrap_err();
         assert_eq!(
             err,
-            MeshError::Truncated {
-                file: "cut.stl".into(),
-                reason: "ended inside the facet at line 2".into()
-            }
+            MeshError::Truncated { file: "cut.stl".into(), reason: "ended inside the facet at line 2".into() }
         );
         let err = read_bytes(b"solid q\n", "nofacet.stl").unwrap_err();
         assert!(matches!(err, MeshError::Truncated { .. }), "{err}");
@@ -294,30 +253,18 @@ mod tests {
     #[test]
     fn ascii_bad_number_and_nan_vertex_are_errors_with_line() {
         let bad = b"solid q\nfacet normal 0 0 1\nouter loop\nvertex 0 0 zero\n";
-        assert_eq!(
-            read_bytes(bad, "b.stl").unwrap_err().to_string(),
-            "b.stl: line 4: `zero` is not a number"
-        );
+        assert_eq!(read_bytes(bad, "b.stl").unwrap_err().to_string(), "b.stl: line 4: `zero` is not a number");
         let nan = b"solid q\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\n";
         assert_eq!(
             read_bytes(nan, "n.stl").unwrap_err(),
-            MeshError::NonFinite {
-                file: "n.stl".into(),
-                at: "line 5".into()
-            }
+            MeshError::NonFinite { file: "n.stl".into(), at: "line 5".into() }
         );
     }
 
     #[test]
     fn ascii_with_empty_solid_has_no_triangles() {
         let err = read_bytes(b"solid empty\nendsolid empty\n", "e.stl").unwrap_err();
-        assert_eq!(
-            err,
-            MeshError::NoTriangles {
-                file: "e.stl".into(),
-                facets: 0
-            }
-        );
+        assert_eq!(err, MeshError::NoTriangles { file: "e.stl".into(), facets: 0 });
     }
 
     #[test]
@@ -327,10 +274,7 @@ mod tests {
         let err = read_bytes(&binary(b"", &[TRI, facet]), "inf.stl").unwrap_err();
         assert_eq!(
             err,
-            MeshError::NonFinite {
-                file: "inf.stl".into(),
-                at: "facet 1 vertex 1 (byte offset 158)".into()
-            }
+            MeshError::NonFinite { file: "inf.stl".into(), at: "facet 1 vertex 1 (byte offset 158)".into() }
         );
     }
 
@@ -339,10 +283,7 @@ mod tests {
         let mut bytes = binary(b"", &[TRI]);
         bytes[80..84].copy_from_slice(&4_000_000_000u32.to_le_bytes());
         let err = read_bytes(&bytes, "huge.stl").unwrap_err();
-        assert!(
-            matches!(&err, MeshError::HeaderMismatch { file, .. } if file == "huge.stl"),
-            "{err}"
-        );
+        assert!(matches!(&err, MeshError::HeaderMismatch { file, .. } if file == "huge.stl"), "{err}");
         assert!(err.to_string().contains("4000000000 facets"), "{err}");
     }
 
@@ -358,21 +299,12 @@ mod tests {
         let err = read_bytes(&bytes[..bytes.len() - 7], "short.stl").unwrap_err();
         assert!(matches!(err, MeshError::HeaderMismatch { .. }), "{err}");
         let err = read_bytes(&bytes[..40], "tiny.stl").unwrap_err();
-        assert!(
-            matches!(&err, MeshError::Truncated { file, .. } if file == "tiny.stl"),
-            "{err}"
-        );
+        assert!(matches!(&err, MeshError::Truncated { file, .. } if file == "tiny.stl"), "{err}");
     }
 
     #[test]
     fn binary_with_zero_facets_has_no_triangles() {
         let err = read_bytes(&binary(b"", &[]), "zero.stl").unwrap_err();
-        assert_eq!(
-            err,
-            MeshError::NoTriangles {
-                file: "zero.stl".into(),
-                facets: 0
-            }
-        );
+        assert_eq!(err, MeshError::NoTriangles { file: "zero.stl".into(), facets: 0 });
     }
 }

@@ -3,11 +3,11 @@
 //! the skew-line construction and slid along the boundary to distance `d`;
 //! runs split at holes with their split ends on the hole's edge.
 
-use super::RAY;
 use super::grid::SegmentGrid;
+use super::level::Level;
+use super::RAY;
 use crate::geom::{closest_points, Plane};
 use crate::path::Segment;
-use super::level::Level;
 use crate::plan::resample::{resample_with, Resample};
 use crate::plan::walk::{walk_distance, walk_section, SectionEnd, WalkEnd, WalkStart};
 use crate::plan::{Location, Mark, Surface, EPS};

@@ -164,7 +164,8 @@ impl<'a> Level<'a> {
         let (mark, point) = (TRAIL * self.d, f64::INFINITY);
         let n = piece.len();
         let Some(da) = locate(foot, piece[0].p, mark) else { return };
-        let feet: Vec<Option<(f64, Foot)>> = piece[1..n - 1].iter().map(|m| locate(foot, m.p, point).zip(*foot)).collect();
+        let feet: Vec<Option<(f64, Foot)>> =
+            piece[1..n - 1].iter().map(|m| locate(foot, m.p, point).zip(*foot)).collect();
         let Some(db) = locate(foot, piece[n - 1].p, mark) else { return };
         let (a, b) = (piece[0].p, piece[n - 1].p);
         let ab = b - a;

@@ -16,8 +16,8 @@
 use super::error::positive;
 use super::resample::{default_max_gap, default_tolerance, resample, Resample};
 use super::{Mark, PlanError, Surface};
-use crate::mesh::Part;
 use crate::mesh::boundary::Boundary;
+use crate::mesh::Part;
 use crate::path::{MeshRef, Pass, Path, PathKind, Segment};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -29,8 +29,8 @@ mod reference;
 mod runs;
 
 pub(crate) use ends::{extend_ends, split_at_holes, Ends};
-use level::Level;
 pub use grid::SegmentGrid;
+use level::Level;
 pub use reference::{seed_start, Reference, Seed};
 pub use runs::{walk_runs, walk_runs_and_fills};
 
@@ -82,11 +82,11 @@ pub fn resample_params(max_gap: f64, tolerance: f64) -> Result<Resample, PlanErr
 
 /// The boundary half-edges of edge `#id`.
 pub fn edge_half_edges<'a>(b: &'a Boundary, name: &str, id: usize) -> Result<&'a [u32], PlanError> {
-    b.edges
-        .iter()
-        .find(|e| e.id == id)
-        .map(|e| e.half_edges.as_slice())
-        .ok_or(PlanError::NoSuchEdge { name: name.into(), id, count: b.edges.len() })
+    b.edges.iter().find(|e| e.id == id).map(|e| e.half_edges.as_slice()).ok_or(PlanError::NoSuchEdge {
+        name: name.into(),
+        id,
+        count: b.edges.len(),
+    })
 }
 
 /// One offset of a reference: the pass (split at holes, resampled) and the
@@ -110,7 +110,8 @@ pub fn offset(s: Surface, reference: &Reference, d: f64, r: &Resample) -> Offset
     let lines = with_end_rays(&simple, d);
     let tags: Vec<u32> = (0..lines.len()).map(|i| if i < simple.len() { 0 } else { RAY }).collect();
     let grid = SegmentGrid::tagged(&lines, &tags, 2.3 * d);
-    let longest = reference.polylines.iter().flat_map(|l| l.windows(2)).map(|w| w[0].distance(w[1])).fold(0.0, f64::max);
+    let longest =
+        reference.polylines.iter().flat_map(|l| l.windows(2)).map(|w| w[0].distance(w[1])).fold(0.0, f64::max);
     let step = (0.25 * d).min(r.max_gap).max(1e-3);
     // Levelling measures from the reference as it is, continued past its
     // ends as the ends' slide does.

@@ -4,10 +4,10 @@
 //! dropped, their corners put back (skew lines, Eqs. 4–9); and the fill
 //! and closing runs beside holes and before the far boundary.
 
-use super::RAY;
 use super::grid::SegmentGrid;
 use super::level::descend_along;
 use super::reference::{seed_start, Reference, Seed};
+use super::RAY;
 use crate::geom::{closest_points, Plane};
 use crate::plan::walk::{walk_distance, Landing, WalkEnd, WalkStart};
 use crate::plan::{Location, Mark, Surface, EPS};
@@ -100,8 +100,14 @@ fn insert_corners(s: Surface, run: &mut Vec<Mark>, cusps: &[usize], d: f64) {
 /// it. Fills cover the strips that in-line passes leave bare beside holes
 /// and before the far boundary.
 #[allow(clippy::type_complexity)]
-pub fn walk_runs_and_fills(s: Surface, reference: &Reference, d: f64, grid: &SegmentGrid) -> (Vec<Vec<Mark>>, Vec<Vec<Mark>>, Vec<Vec<Mark>>) {
-    let (mut runs, mut before, mut after, mut closing) = (Runs::default(), Runs::default(), Runs::default(), Runs::default());
+pub fn walk_runs_and_fills(
+    s: Surface,
+    reference: &Reference,
+    d: f64,
+    grid: &SegmentGrid,
+) -> (Vec<Vec<Mark>>, Vec<Vec<Mark>>, Vec<Vec<Mark>>) {
+    let (mut runs, mut before, mut after, mut closing) =
+        (Runs::default(), Runs::default(), Runs::default(), Runs::default());
     let wide = 0.5 * d * 1.02;
     for (piece, line) in reference.pieces.iter().zip(&reference.polylines) {
         for seed in piece {

@@ -27,17 +27,9 @@ impl Bvh {
     pub(crate) fn build(boxes: &[(DVec3, DVec3)]) -> Bvh {
         let mut order: Vec<u32> = (0..boxes.len() as u32).collect();
         let centres: Vec<DVec3> = boxes.iter().map(|(a, b)| 0.5 * (*a + *b)).collect();
-        let mut bvh = Bvh {
-            nodes: Vec::with_capacity(2 * boxes.len() / LEAF + 1),
-            order: Vec::new(),
-        };
+        let mut bvh = Bvh { nodes: Vec::with_capacity(2 * boxes.len() / LEAF + 1), order: Vec::new() };
         if !boxes.is_empty() {
-            bvh.nodes.push(Node {
-                lo: DVec3::ZERO,
-                hi: DVec3::ZERO,
-                first: 0,
-                count: 0,
-            });
+            bvh.nodes.push(Node { lo: DVec3::ZERO, hi: DVec3::ZERO, first: 0, count: 0 });
             bvh.split(0, 0, boxes.len(), &mut order, boxes, &centres);
         }
         bvh.order = order;
@@ -74,18 +66,8 @@ impl Bvh {
             centres[*a as usize][axis].total_cmp(&centres[*b as usize][axis])
         });
         let left = self.nodes.len();
-        self.nodes.push(Node {
-            lo,
-            hi,
-            first: 0,
-            count: 0,
-        });
-        self.nodes.push(Node {
-            lo,
-            hi,
-            first: 0,
-            count: 0,
-        });
+        self.nodes.push(Node { lo, hi, first: 0, count: 0 });
+        self.nodes.push(Node { lo, hi, first: 0, count: 0 });
         self.nodes[node].first = left as u32;
         self.split(left, start, mid, order, boxes, centres);
         self.split(left + 1, mid, end, order, boxes, centres);

@@ -22,35 +22,20 @@ impl Grid {
     /// Bins `boxes` (min, max) into cells of about `cell` side; the side
     /// grows if the grid would exceed `max_cells` cells.
     pub(crate) fn build(boxes: &[(DVec3, DVec3)], cell: f64, max_cells: usize) -> Grid {
-        let (lo, hi) = boxes.iter().fold(
-            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
-            |(lo, hi), (a, b)| (lo.min(*a), hi.max(*b)),
-        );
-        let (lo, hi) = if boxes.is_empty() {
-            (DVec3::ZERO, DVec3::ZERO)
-        } else {
-            (lo, hi)
-        };
+        let (lo, hi) =
+            boxes.iter().fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), (a, b)| {
+                (lo.min(*a), hi.max(*b))
+            });
+        let (lo, hi) = if boxes.is_empty() { (DVec3::ZERO, DVec3::ZERO) } else { (lo, hi) };
         let extent = (hi - lo).max(DVec3::splat(1e-9));
-        let mut cell = if cell.is_finite() && cell > 0.0 {
-            cell
-        } else {
-            extent.max_element()
-        };
+        let mut cell = if cell.is_finite() && cell > 0.0 { cell } else { extent.max_element() };
         let dims_for = |c: f64| extent.to_array().map(|e| ((e / c).floor() as usize + 1).max(1));
         let mut dims = dims_for(cell);
         while dims.iter().product::<usize>() > max_cells.max(1) {
             cell *= 1.5;
             dims = dims_for(cell);
         }
-        let mut grid = Grid {
-            origin: lo,
-            cell,
-            dims,
-            starts: Vec::new(),
-            items: Vec::new(),
-            boxes: boxes.to_vec(),
-        };
+        let mut grid = Grid { origin: lo, cell, dims, starts: Vec::new(), items: Vec::new(), boxes: boxes.to_vec() };
         grid.fill(boxes);
         grid
     }
@@ -58,10 +43,8 @@ impl Grid {
     fn fill(&mut self, boxes: &[(DVec3, DVec3)]) {
         let n_cells = self.dims.iter().product::<usize>();
         let mut counts = vec![0u32; n_cells + 1];
-        let ranges: Vec<([usize; 3], [usize; 3])> = boxes
-            .iter()
-            .map(|(a, b)| (self.cell_of(*a), self.cell_of(*b)))
-            .collect();
+        let ranges: Vec<([usize; 3], [usize; 3])> =
+            boxes.iter().map(|(a, b)| (self.cell_of(*a), self.cell_of(*b))).collect();
         for (a, b) in &ranges {
             self.for_cells(*a, *b, |c| counts[c] += 1);
         }
@@ -103,11 +86,7 @@ impl Grid {
         let mut c = [0; 3];
         for (a, c) in c.iter_mut().enumerate() {
             let v = q[a].floor();
-            *c = if v.is_nan() || v < 0.0 {
-                0
-            } else {
-                (v as usize).min(self.dims[a] - 1)
-            };
+            *c = if v.is_nan() || v < 0.0 { 0 } else { (v as usize).min(self.dims[a] - 1) };
         }
         c
     }
@@ -162,10 +141,7 @@ impl Grid {
                         f(self.index([i, j, k]));
                     }
                 } else {
-                    for i in [centre[0].checked_sub(ring), Some(centre[0] + ring)]
-                        .into_iter()
-                        .flatten()
-                    {
+                    for i in [centre[0].checked_sub(ring), Some(centre[0] + ring)].into_iter().flatten() {
                         if i >= lo[0] && i <= hi[0] {
                             f(self.index([i, j, k]));
                         }

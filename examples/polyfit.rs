@@ -84,7 +84,7 @@ fn monomial_row(points: &[DVec3], centroids: &[DVec3], order: usize) -> String {
     qr.q_tr_mul(&mut qtb);
     let r = qr.r();
     let diag: Vec<f64> = (0..terms.len()).map(|i| r[(i, i)].abs()).collect();
-    let cond = diag.iter().cloned().fold(0.0, f64::max) / diag.iter().cloned().fold(f64::INFINITY, f64::min);
+    let cond = diag.iter().copied().fold(0.0, f64::max) / diag.iter().copied().fold(f64::INFINITY, f64::min);
     let Some(x) = r.solve_upper_triangular(&qtb.rows(0, terms.len()).into_owned()) else {
         return "singular | | | |".into();
     };

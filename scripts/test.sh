@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Sets up and runs every test: the Rust library, CLI and bridge tests, then
-# (once the page exists) the wasm tests in headless Chromium and the
-# end-to-end page tests. This is what CI runs (.ci/run).
+# Sets up and runs every check and test: formatting and lints, the docs,
+# the Rust library, CLI and bridge tests, the benchmark and fuzz builds, then
+# (once the page exists) the page's lint, the wasm tests in headless
+# Chromium and the end-to-end page tests. This is what CI runs (.ci/run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -10,8 +11,25 @@ web=no
 
 if [ "$web" = yes ]; then scripts/setup.sh --web; else scripts/setup.sh; fi
 
+printf '\n== cargo fmt --check (workspace and fuzz/)\n'
+cargo fmt --all --check
+cargo fmt --manifest-path fuzz/Cargo.toml --check
+
+printf '\n== cargo clippy -D warnings (native, and the wasm32 library)\n'
+cargo clippy --workspace --all-targets --locked -- -D warnings
+if [ "$web" = yes ]; then
+  cargo clippy --target wasm32-unknown-unknown --lib --tests --locked -- -D warnings
+fi
+
+printf '\n== cargo doc, warnings denied\n'
+RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --locked
+
 printf '\n== Rust tests (library, CLI, bridge)\n'
 cargo test --workspace --release --locked
+
+printf '\n== benchmarks and fuzz targets build\n'
+cargo bench --workspace --no-run --locked
+cargo build --manifest-path fuzz/Cargo.toml --locked
 
 if [ "$web" = yes ]; then
   printf '\n== Browser tests\n'

@@ -3,6 +3,9 @@
 //! serde parameter structs and planners, and returns the path JSON and KRL.
 //! Library errors become JS `Error` objects carrying the library's message.
 
+// wasm-bindgen hands JS values (JsValue, Function) to exports by value.
+#![allow(clippy::needless_pass_by_value)]
+
 use crate::mesh::{load_bytes, LoadOptions, Part};
 use crate::path::Path;
 use js_sys::{Array, Float32Array, Function, Object, Reflect, Uint32Array};

@@ -16,17 +16,21 @@ thread_local! {
     static LARGEST: Cell<usize> = const { Cell::new(0) };
 }
 
+// SAFETY: every call is passed on to the system allocator unchanged.
 unsafe impl GlobalAlloc for PeakAllocator {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         let _ = LARGEST.try_with(|c| c.set(c.get().max(layout.size())));
-        System.alloc(layout)
+        // SAFETY: the caller's layout, passed on.
+        unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        System.dealloc(ptr, layout)
+        // SAFETY: the caller's pointer and layout, passed on.
+        unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
         let _ = LARGEST.try_with(|c| c.set(c.get().max(new_size)));
-        System.realloc(ptr, layout, new_size)
+        // SAFETY: the caller's pointer, layout and size, passed on.
+        unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
 
@@ -37,7 +41,7 @@ static ALLOCATOR: PeakAllocator = PeakAllocator;
 fn largest_allocation<T>(f: impl FnOnce() -> T) -> (T, usize) {
     LARGEST.with(|c| c.set(0));
     let out = f();
-    (out, LARGEST.with(|c| c.get()))
+    (out, LARGEST.with(Cell::get))
 }
 
 fn shared(name: &str) -> PathBuf {
@@ -235,7 +239,7 @@ fn write_ply(mesh: &RawMesh, encoding: &str) -> Vec<u8> {
     }
     for face in faces {
         if encoding == "ascii" {
-            let list: Vec<String> = face.iter().map(|i| i.to_string()).collect();
+            let list: Vec<String> = face.iter().map(ToString::to_string).collect();
             bytes.extend(format!("{} {}\n", face.len(), list.join(" ")).bytes());
         } else {
             bytes.push(face.len() as u8);

@@ -17,7 +17,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 const S: f64 = 29.4;
 
 fn part_of(name: &str, m: Mesh) -> Part {
-    from_raw(RawMesh { positions: m.positions, triangles: m.triangles }, name, &LoadOptions::default()).unwrap()
+    from_raw(&RawMesh { positions: m.positions, triangles: m.triangles }, name, &LoadOptions::default()).unwrap()
 }
 
 /// For each boundary edge: the share of spacing samples within 0.5% of

@@ -111,7 +111,7 @@ fn raster_from_a_concave_edge_has_no_loops_and_keeps_its_distance() {
     let mut reference: Vec<DVec3> =
         edge.iter().map(|&h| mesh.positions[mesh.half_edge_vertices(h as usize).0 as usize]).collect();
     reference.push(mesh.positions[mesh.half_edge_vertices(*edge.last().unwrap() as usize).1 as usize]);
-    let r = raster_passes(s, &edge, &mft::plan::RasterParams::new(1, 29.4)).unwrap();
+    let r = raster_passes(s, &edge, &RasterParams::new(1, 29.4)).unwrap();
     assert_on_mesh(&mesh, &r.passes);
     let lines: Vec<Vec<DVec3>> = r.passes.iter().flat_map(polylines).collect();
     // No pass crosses itself or another.

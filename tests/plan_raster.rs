@@ -117,7 +117,7 @@ fn raster_progress_is_told_after_each_pass_in_order_and_below_one() {
     let s = Surface { mesh: &mesh, boundary: &b };
     let mut told: Vec<(f64, String)> = Vec::new();
     let r = raster_passes_with_progress(s, &edge, &RasterParams::new(1, S), &mut |f, stage| {
-        told.push((f, stage.to_string()))
+        told.push((f, stage.to_string()));
     })
     .unwrap();
     let regular = r.kinds.iter().filter(|k| **k == PassKind::Regular).count();

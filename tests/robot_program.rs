@@ -222,7 +222,7 @@ fn a_link_over_a_ridge_is_lifted_clear_of_the_mesh() {
 fn an_unreachable_pass_is_named_with_its_point() {
     // Pass 1 moved 3 m along the cylinder's axis: out of the arm's reach.
     let mut path = cylinder_path(2, false);
-    for q in path.passes[1].segments[0].points.iter_mut() {
+    for q in &mut path.passes[1].segments[0].points {
         q.p += DVec3::Y * 3000.0;
     }
     let e =

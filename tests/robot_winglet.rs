@@ -46,7 +46,7 @@ fn facet_raster(facets: &[(DVec3, DVec3)], step: f64, spacing: f64) -> Path {
                 Some(q) if q.p.distance(*p) < spacing => continue,
                 // A gap (a hole or the boundary's notch) splits the pass.
                 Some(q) if q.p.distance(*p) > 3.0 * spacing => {
-                    segments.push(Segment { points: std::mem::take(&mut points) })
+                    segments.push(Segment { points: std::mem::take(&mut points) });
                 }
                 _ => {}
             }

@@ -80,7 +80,7 @@ pub fn write_krl(program: &RobotProgram, opts: &KrlOptions) -> Result<Vec<KrlFil
     let mut prev_portion = program.poses[0].portion;
     for (k, chunk) in chunks.iter().enumerate() {
         let mut lines = Vec::new();
-        for q in chunk.iter() {
+        for q in *chunk {
             if q.portion != prev_portion {
                 portion_header(program, q.portion, &mut lines, &mut speed);
                 prev_portion = q.portion;

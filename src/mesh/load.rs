@@ -88,17 +88,17 @@ pub struct Component {
 pub fn load_file(path: &std::path::Path, options: &LoadOptions) -> Result<Part, MeshError> {
     let raw = import::read_file(path)?;
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    from_raw(raw, &name, options)
+    from_raw(&raw, &name, options)
 }
 
 /// Reads and repairs a mesh from its bytes; `name` gives the format by its
 /// extension and names the file in messages.
 pub fn load_bytes(bytes: &[u8], name: &str, options: &LoadOptions) -> Result<Part, MeshError> {
-    from_raw(import::read_bytes(bytes, name)?, name, options)
+    from_raw(&import::read_bytes(bytes, name)?, name, options)
 }
 
 /// Repairs triangles as read into a [`Part`].
-pub fn from_raw(raw: RawMesh, name: &str, options: &LoadOptions) -> Result<Part, MeshError> {
+pub fn from_raw(raw: &RawMesh, name: &str, options: &LoadOptions) -> Result<Part, MeshError> {
     validate(options)?;
     let mut repairs = Vec::new();
     let mut warnings = Vec::new();

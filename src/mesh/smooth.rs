@@ -47,7 +47,7 @@ const COS_CREASE: f64 = 0.906_307_787_036_65;
 /// A quadric whose points stray from it by more than this share of their
 /// distance (rms) is not fitted to one smooth sheet. (A 90° fold: about a
 /// third; a scan's 0.05 mm noise at 2 mm spacing: 2.5%.)
-const CREASE_RESIDUAL: f64 = 0.05;
+pub const CREASE_RESIDUAL: f64 = 0.05;
 
 /// An edge whose middle rises less than this (mm) is taken as flat.
 pub const FLAT: f64 = 0.1;
@@ -147,7 +147,7 @@ pub fn angle_weighted_normals(mesh: &Mesh) -> Vec<DVec3> {
             sum[t[k] as usize] += *n * a.angle_between(b);
         }
     }
-    sum.into_iter().map(|s| s.normalize_or_zero()).collect()
+    sum.into_iter().map(DVec3::normalize_or_zero).collect()
 }
 
 /// The normal at `p` of the quadric fitted to `points` in the frame of

@@ -429,7 +429,7 @@ mod tests {
         // Passes 300 mm apart judged against a 30 mm step: the search must
         // leave the grid cells near the point to find the previous pass.
         let mut passes = lines(&[0.0, 300.0], 200.0, 10.0);
-        for q in passes[1].segments[0].points.iter_mut() {
+        for q in &mut passes[1].segments[0].points {
             q.p.z = 40.0;
         }
         let stats = spacing_errors(&passes, 30.0);

@@ -109,7 +109,7 @@ impl Raster {
 ///         triangles.push([a, a + 12, a + 11]);
 ///     }
 /// }
-/// let part = from_raw(RawMesh { positions, triangles }, "plate", &LoadOptions::default()).unwrap();
+/// let part = from_raw(&RawMesh { positions, triangles }, "plate", &LoadOptions::default()).unwrap();
 /// // The edge along y = 0, whichever number the corner finder gave it.
 /// let edge = part.boundary.edges.iter().find(|e| e.start.y == 0.0 && e.end.y == 0.0).unwrap().id;
 /// let path = raster(&part, &RasterParams::new(edge, 20.0)).unwrap();

@@ -266,9 +266,9 @@ fn landing_parameter(
         }
         // Keep the two nearest the target on either side.
         if l < distance {
-            (t0, l0) = (t, l)
+            (t0, l0) = (t, l);
         } else {
-            (t1, l1) = (t, l)
+            (t1, l1) = (t, l);
         }
         if l1 <= l0 {
             break;

@@ -37,7 +37,7 @@ pub const KNOWN_ROBOTS: &[&str] = &["KR16 L6-2"];
 
 /// The robot of a name in [`KNOWN_ROBOTS`] (case and `-`/`_`/space insensitive).
 pub fn robot_by_name(name: &str) -> Option<Robot> {
-    let key = |s: &str| s.chars().filter(|c| c.is_ascii_alphanumeric()).collect::<String>().to_ascii_lowercase();
+    let key = |s: &str| s.chars().filter(char::is_ascii_alphanumeric).collect::<String>().to_ascii_lowercase();
     (key(name) == key("KR16 L6-2")).then(kr16_l6_2)
 }
 

@@ -108,16 +108,13 @@ pub fn plan_program(
             }
         }
     }
-    let (solution, tcps) = match solved {
-        Some(s) => s,
-        None => {
-            return Err(match first_error.expect("two attempts were made") {
-                ConfigError::Unreachable { index, status, why } => {
-                    unreachable_error(path, &timing.waypoints, index, status, why, &robot)
-                }
-                other => ProgramError::Config(other),
-            })
-        }
+    let Some((solution, tcps)) = solved else {
+        return Err(match first_error.expect("two attempts were made") {
+            ConfigError::Unreachable { index, status, why } => {
+                unreachable_error(path, &timing.waypoints, index, status, why, &robot)
+            }
+            other => ProgramError::Config(other),
+        });
     };
     let poses: Vec<ProgramPose> = timing
         .waypoints

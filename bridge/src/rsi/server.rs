@@ -127,7 +127,7 @@ impl RsiHandle {
     }
 
     pub fn telemetry(&self) -> Telemetry {
-        *self.telemetry.lock().unwrap_or_else(|e| e.into_inner())
+        *self.telemetry.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
     }
 
     /// Stops the loop (the motion is stopped first: the loop keeps answering
@@ -135,7 +135,7 @@ impl RsiHandle {
     pub fn shutdown(&self) {
         self.command_nowait(Command::Stop(StopReason::Shutdown));
         self.shutdown.store(true, Ordering::SeqCst);
-        let thread = self.thread.lock().unwrap_or_else(|e| e.into_inner()).take();
+        let thread = self.thread.lock().unwrap_or_else(std::sync::PoisonError::into_inner).take();
         if let Some(t) = thread {
             let _ = t.join();
         }

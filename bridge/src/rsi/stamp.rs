@@ -37,13 +37,14 @@ pub fn enable_stamps(socket: &UdpSocket) {
             | libc::SOF_TIMESTAMPING_SOFTWARE
             | libc::SOF_TIMESTAMPING_OPT_TSONLY) as libc::c_int;
         for (opt, val) in [(libc::SO_TIMESTAMPNS, &one), (libc::SO_TIMESTAMPING, &tx)] {
+            // SAFETY: valid fd and option value of the right size.
             unsafe {
                 libc::setsockopt(
                     socket.as_raw_fd(),
                     libc::SOL_SOCKET,
                     opt,
                     val as *const libc::c_int as *const libc::c_void,
-                    std::mem::size_of::<libc::c_int>() as libc::socklen_t,
+                    size_of::<libc::c_int>() as libc::socklen_t,
                 );
             }
         }
@@ -62,7 +63,7 @@ pub fn recv_stamped(socket: &UdpSocket, buf: &mut [u8]) -> std::io::Result<(usiz
         msg.msg_iov = &mut iov;
         msg.msg_iovlen = 1;
         msg.msg_control = control.as_mut_ptr() as *mut libc::c_void;
-        msg.msg_controllen = std::mem::size_of_val(&control) as _;
+        msg.msg_controllen = size_of_val(&control) as _;
         // SAFETY: fd valid, msg set up above.
         let n = unsafe { libc::recvmsg(socket.as_raw_fd(), &mut msg, 0) };
         if n < 0 {
@@ -106,7 +107,7 @@ pub fn tx_stamp(socket: &UdpSocket) -> Option<Stamp> {
             msg.msg_iov = &mut iov;
             msg.msg_iovlen = 1;
             msg.msg_control = control.as_mut_ptr() as *mut libc::c_void;
-            msg.msg_controllen = std::mem::size_of_val(&control) as _;
+            msg.msg_controllen = size_of_val(&control) as _;
             // SAFETY: fd valid, msg set up above.
             let n = unsafe { libc::recvmsg(socket.as_raw_fd(), &mut msg, libc::MSG_ERRQUEUE | libc::MSG_DONTWAIT) };
             if n < 0 {
@@ -150,13 +151,14 @@ pub fn recv_from_stamped(socket: &UdpSocket, buf: &mut [u8]) -> std::io::Result<
         let mut control = [0u64; 16];
         // SAFETY: plain data structures, filled by the kernel below.
         let mut name: libc::sockaddr_storage = unsafe { std::mem::zeroed() };
+        // SAFETY: as above.
         let mut msg: libc::msghdr = unsafe { std::mem::zeroed() };
         msg.msg_name = &mut name as *mut libc::sockaddr_storage as *mut libc::c_void;
-        msg.msg_namelen = std::mem::size_of::<libc::sockaddr_storage>() as libc::socklen_t;
+        msg.msg_namelen = size_of::<libc::sockaddr_storage>() as libc::socklen_t;
         msg.msg_iov = &mut iov;
         msg.msg_iovlen = 1;
         msg.msg_control = control.as_mut_ptr() as *mut libc::c_void;
-        msg.msg_controllen = std::mem::size_of_val(&control) as _;
+        msg.msg_controllen = size_of_val(&control) as _;
         // SAFETY: fd valid, msg set up above.
         let n = unsafe { libc::recvmsg(socket.as_raw_fd(), &mut msg, 0) };
         if n < 0 {
@@ -217,7 +219,7 @@ pub fn enable_rx_stamps(socket: &UdpSocket) {
                 libc::SOL_SOCKET,
                 libc::SO_TIMESTAMPNS,
                 &one as *const libc::c_int as *const libc::c_void,
-                std::mem::size_of::<libc::c_int>() as libc::socklen_t,
+                size_of::<libc::c_int>() as libc::socklen_t,
             );
         }
     }

@@ -24,7 +24,7 @@ impl Log {
     }
 
     pub fn lines(&self) -> Vec<String> {
-        self.lines.lock().unwrap_or_else(|e| e.into_inner()).iter().cloned().collect()
+        self.lines.lock().unwrap_or_else(std::sync::PoisonError::into_inner).iter().cloned().collect()
     }
 
     /// Logs one event: `level` info|warn|error, a stable `code`, a sentence,
@@ -35,7 +35,7 @@ impl Log {
             eprintln!("{line}");
         }
         {
-            let mut lines = self.lines.lock().unwrap_or_else(|e| e.into_inner());
+            let mut lines = self.lines.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
             if lines.len() == KEEP {
                 lines.pop_front();
             }
@@ -74,17 +74,22 @@ impl Log {
                 None,
             ),
             LogEvent::SessionLost { moving: false, ipoc } => {
-                self.emit("info", "rsi_ended", &format!("controller silent after IPOC {ipoc}; RSI session ended"), None)
+                self.emit(
+                    "info",
+                    "rsi_ended",
+                    &format!("controller silent after IPOC {ipoc}; RSI session ended"),
+                    None,
+                );
             }
             LogEvent::Malformed { error, count } => {
-                self.emit("warn", "rsi_malformed", &format!("unreadable controller telegram #{count}: {error}"), None)
+                self.emit("warn", "rsi_malformed", &format!("unreadable controller telegram #{count}: {error}"), None);
             }
             LogEvent::Delay { delay, ipoc } => {
-                self.emit("warn", "rsi_late", &format!("controller counts {delay} late answers (IPOC {ipoc})"), None)
+                self.emit("warn", "rsi_late", &format!("controller counts {delay} late answers (IPOC {ipoc})"), None);
             }
             LogEvent::Correction(e) => self.emit("error", "correction", &e.to_string(), None),
             LogEvent::Realtime(Ok(p)) => {
-                self.emit("info", "realtime", &format!("RSI loop runs SCHED_FIFO priority {p}"), None)
+                self.emit("info", "realtime", &format!("RSI loop runs SCHED_FIFO priority {p}"), None);
             }
             LogEvent::Realtime(Err(e)) => self.emit("warn", "realtime", &e, None),
             LogEvent::Io(e) => self.emit("error", "io", &e, None),
@@ -96,7 +101,7 @@ impl Log {
                     Some(json!({"poses": poses, "duration": duration})),
                 ),
                 Event::Started { t0_ipoc } => {
-                    self.emit("info", "started", "path started", Some(json!({"t0_ipoc": t0_ipoc})))
+                    self.emit("info", "started", "path started", Some(json!({"t0_ipoc": t0_ipoc})));
                 }
                 Event::ApproachStarted { duration } => self.emit(
                     "info",

@@ -139,7 +139,7 @@ fn connection_gone(e: Box<dyn std::error::Error + Send + Sync>) -> bool {
 /// A client left: if it owns the motion, the motion stops.
 fn disconnected(app: &App, conn: u64, why: &str) {
     let owner = {
-        let mut o = app.owner.lock().unwrap_or_else(|e| e.into_inner());
+        let mut o = app.owner.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
         let was = *o == Some(conn);
         if was {
             *o = None;
@@ -222,7 +222,7 @@ async fn request(app: &Arc<App>, conn: u64, text: &str) -> Value {
     match app.rsi.command(cmd).await {
         Ok(()) => {
             if takes_ownership {
-                *app.owner.lock().unwrap_or_else(|e| e.into_inner()) = Some(conn);
+                *app.owner.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = Some(conn);
             }
             app.log.emit("info", "request", &format!("client {conn}: {kind}"), None);
             ok_reply(&id, kind, json!({}))

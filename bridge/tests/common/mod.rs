@@ -28,11 +28,7 @@ pub async fn bridge_with(f: impl FnOnce(&mut BridgeConfig)) -> Bridge {
 }
 
 /// Opens the WebSocket with the given Origin (None: no header) and token.
-pub async fn connect(
-    b: &Bridge,
-    origin: Option<&str>,
-    token: Option<&str>,
-) -> Result<Ws, tokio_tungstenite::tungstenite::Error> {
+pub async fn connect(b: &Bridge, origin: Option<&str>, token: Option<&str>) -> Result<Ws, tungstenite::Error> {
     let url = match token {
         Some(t) => format!("ws://{}/ws?token={t}", b.http_addr),
         None => format!("ws://{}/ws", b.http_addr),
@@ -167,6 +163,7 @@ impl Drop for Burner {
     fn drop(&mut self) {
         for k in &mut self.0 {
             // SIGTERM to `timeout` is forwarded to its `yes`.
+            // SAFETY: kill(2) on a child's pid has no memory effects.
             unsafe {
                 libc::kill(k.id() as i32, libc::SIGTERM);
             }

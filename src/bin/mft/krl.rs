@@ -82,7 +82,7 @@ pub struct RobotArgs {
     max_lines: Option<usize>,
 }
 
-pub fn run(a: KrlArgs) -> Result<(), String> {
+pub fn run(a: &KrlArgs) -> Result<(), String> {
     let text = std::fs::read_to_string(&a.path).map_err(|e| format!("{}: {e}", a.path.display()))?;
     let path = Path::from_json(&text).map_err(|e| format!("{}: {e}", a.path.display()))?;
     if path.points().next().is_none() {

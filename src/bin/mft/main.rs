@@ -68,7 +68,7 @@ fn main() -> ExitCode {
         Command::Point(args) => plan_cmds::point(&args),
         Command::Spiral(args) => plan_cmds::spiral(&args),
         Command::Render(args) => render::run(&args),
-        Command::Krl(args) => krl::run(args),
+        Command::Krl(args) => krl::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -118,7 +118,7 @@ pub fn raster(a: &RasterArgs) -> Result<(), String> {
     let path = if std::io::stderr().is_terminal() {
         // Progress on one line of the terminal, cleared when done.
         let shown = mft::plan::raster_with_progress(&part, &params, &mut |f, stage| {
-            eprint!("\rplanning: {stage} ({:.0}%)   ", 100.0 * f)
+            eprint!("\rplanning: {stage} ({:.0}%)   ", 100.0 * f);
         });
         eprint!("\r{:40}\r", "");
         shown

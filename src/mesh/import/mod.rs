@@ -70,14 +70,11 @@ pub fn read_bytes(bytes: &[u8], file: &str) -> Result<RawMesh, MeshError> {
     if bytes.is_empty() {
         return Err(MeshError::Empty { file: file.to_string() });
     }
-    let format = match Format::from_extension(file).or_else(|| Format::sniff(bytes)) {
-        Some(format) => format,
-        None => {
-            return Err(MeshError::UnknownFormat {
-                file: file.to_string(),
-                reason: "no .stl, .ply or .obj extension and the content is none of them".into(),
-            })
-        }
+    let Some(format) = Format::from_extension(file).or_else(|| Format::sniff(bytes)) else {
+        return Err(MeshError::UnknownFormat {
+            file: file.to_string(),
+            reason: "no .stl, .ply or .obj extension and the content is none of them".into(),
+        });
     };
     read_bytes_as(bytes, file, format)
 }

@@ -22,7 +22,7 @@ fn lines(bytes: &[u8]) -> impl Iterator<Item = (usize, &[u8])> {
 }
 
 fn words(line: &[u8]) -> impl Iterator<Item = &[u8]> {
-    line.split(|b| b.is_ascii_whitespace()).filter(|w| !w.is_empty())
+    line.split(u8::is_ascii_whitespace).filter(|w| !w.is_empty())
 }
 
 /// True if the first lines are text statements of OBJ and one is a `v`.

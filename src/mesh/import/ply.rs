@@ -186,7 +186,7 @@ fn parse_header(bytes: &[u8], source: &Source) -> Result<Header, MeshError> {
                     "binary_little_endian" => Encoding::LittleEndian,
                     "binary_big_endian" => Encoding::BigEndian,
                     _ => return Err(bad("unknown format")),
-                })
+                });
             }
             ["element", name, count] => {
                 let count = count.parse().map_err(|_| bad("bad element count"))?;

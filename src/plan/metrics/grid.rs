@@ -49,7 +49,7 @@ impl Grid {
             self.for_cells(*a, *b, |c| counts[c] += 1);
         }
         let mut total = 0u32;
-        for c in counts.iter_mut() {
+        for c in &mut counts {
             let n = *c;
             *c = total;
             total += n;

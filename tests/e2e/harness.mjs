@@ -76,7 +76,9 @@ export async function openPage(context, url) {
       new PerformanceObserver((l) => {
         for (const e of l.getEntries()) window.__longTasks.push({ start: e.startTime, duration: e.duration });
       }).observe({ type: "longtask", buffered: true });
-    } catch {}
+    } catch {
+      // no long-task entries in this browser: the list stays empty
+    }
   });
   await page.goto(url);
   return { page, errors };

@@ -69,7 +69,7 @@ export class KernelClient {
     const id = this.next++;
     return new Promise<{ value: unknown; ms: number }>((resolve, reject) => {
       this.pending.set(id, { resolve, reject, progress });
-      this.worker.postMessage({ ...body, id } as Request, transfer);
+      this.worker.postMessage({ ...body, id }, transfer);
     });
   }
 

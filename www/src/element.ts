@@ -570,24 +570,30 @@ export class MftPlanner extends HTMLElement {
     this.$(".export-json").addEventListener("click", () => {
       if (this.pathJson) download(this.root, `${baseName(this.name)}.path.json`, this.pathJson, "application/json");
     });
-    this.$(".export-csv").addEventListener("click", async () => {
-      try {
-        if (this.robot) {
-          const k = await this.exportKrl();
-          download(this.root, `${k.name}.csv`, k.csv, "text/csv");
-        } else if (this.path) download(this.root, `${baseName(this.name)}.points.csv`, toCsv(this.path), "text/csv");
-      } catch (e) {
-        this.fail("export", e);
-      }
-    });
-    this.$(".export-krl").addEventListener("click", async () => {
-      try {
+    this.$(".export-csv").addEventListener("click", () => void this.downloadCsv());
+    this.$(".export-krl").addEventListener("click", () => void this.downloadKrl());
+  }
+
+  /** The robot program's timed poses as CSV, or the path points before there is one. */
+  private async downloadCsv(): Promise<void> {
+    try {
+      if (this.robot) {
         const k = await this.exportKrl();
-        for (const f of k.files) download(this.root, f.name, f.text);
-      } catch (e) {
-        this.fail("export", e);
-      }
-    });
+        download(this.root, `${k.name}.csv`, k.csv, "text/csv");
+      } else if (this.path) download(this.root, `${baseName(this.name)}.points.csv`, toCsv(this.path), "text/csv");
+    } catch (e) {
+      this.fail("export", e);
+    }
+  }
+
+  /** Every module of the KRL program (.src and .dat). */
+  private async downloadKrl(): Promise<void> {
+    try {
+      const k = await this.exportKrl();
+      for (const f of k.files) download(this.root, f.name, f.text);
+    } catch (e) {
+      this.fail("export", e);
+    }
   }
 
   private setMode(m: Mode): void {

@@ -26,6 +26,8 @@ const ALL: PathKind[] = ["raster", "curve", "point", "spiral"];
 
 const WALKED: PathKind[] = ["raster", "curve", "spiral"];
 
+// One field a line, so that the fields read as a table:
+// prettier-ignore
 export const FIELDS: Field[] = [
   { key: "step", wire: "step", group: "plan", label: "Step", unit: "mm", min: 0, max: 1e5, minInclusive: false, value: 29.4, kinds: ["raster"], help: "Spacing S between passes, measured along the surface." },
   { key: "first_offset", wire: "first", group: "plan", label: "First offset (blank = S/2)", unit: "mm", min: 0, max: 1e5, minInclusive: false, value: null, optional: true, kinds: ["raster"], help: "Surface distance of the first pass from the reference edge; blank for half a step." },

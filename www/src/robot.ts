@@ -94,6 +94,11 @@ function num(v: number | null | undefined, digits: number): string {
   return v === null || v === undefined || !Number.isFinite(v) ? "—" : v.toFixed(digits);
 }
 
+/** A text field of a bridge message ("" when it is missing or not text). */
+function text(v: unknown): string {
+  return typeof v === "string" ? v : "";
+}
+
 function pose(v: number[] | null | undefined): string {
   if (!v || v.length < 6) return "—";
   return ["X", "Y", "Z", "A", "B", "C"].map((k, i) => `${k} ${num(v[i], 2)}`).join("  ");
@@ -241,7 +246,8 @@ export class RobotPanel {
     const what = this.pending.get(id) ?? (typeof m.request === "string" ? m.request : null);
     this.pending.delete(id);
     if (m.type === "error") {
-      const why = `${String(m.message ?? m.code)}${m.code ? ` (${String(m.code)})` : ""}`;
+      const code = text(m.code);
+      const why = `${text(m.message) || code}${code ? ` (${code})` : ""}`;
       this.showError(what === null ? `Bridge error: ${why}` : `${REQUEST_TEXT[what] ?? what} refused: ${why}`);
       return;
     }
@@ -253,11 +259,11 @@ export class RobotPanel {
   }
 
   private event(m: Record<string, unknown>): void {
-    const level = String(m.level ?? "info");
-    const code = String(m.code ?? "");
+    const level = text(m.level) || "info";
+    const code = text(m.code);
     // Requests and connects are noise here; a load is logged from its reply.
     if (["request", "client", "loaded"].includes(code)) return;
-    this.addLog(level, String(m.message ?? code));
+    this.addLog(level, text(m.message) || code);
   }
 
   private addLog(level: string, text: string): void {

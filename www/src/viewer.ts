@@ -40,7 +40,7 @@ function passColour(i: number, n: number): THREE.Color {
 }
 
 const nextFrame: (f: () => void) => number =
-  typeof requestAnimationFrame === "function" ? (f) => requestAnimationFrame(f) : (f) => setTimeout(f, 16) as unknown as number;
+  typeof requestAnimationFrame === "function" ? (f) => requestAnimationFrame(f) : (f) => setTimeout(f, 16);
 
 export class Viewer {
   readonly renderer: THREE.WebGLRenderer;
@@ -103,8 +103,8 @@ export class Viewer {
     for (const e of this.edges) {
       const p = e.points;
       for (let i = 0; i + 5 < p.length; i += 3) {
-        toScreen(a.set(p[i]!, p[i + 1]!, p[i + 2]!));
-        toScreen(b.set(p[i + 3]!, p[i + 4]!, p[i + 5]!));
+        toScreen(a.fromArray(p, i));
+        toScreen(b.fromArray(p, i + 3));
         const d = segmentDistance(x, y, a.x, a.y, b.x, b.y);
         if (d < 8 && (!best || d < best.d)) best = { id: e.id, d };
       }
@@ -221,7 +221,11 @@ export class Viewer {
   }
 
   private clearKind(name: string): void {
-    for (const o of [...this.marks.children]) if (o.name === name) this.dispose(o), this.marks.remove(o);
+    for (const o of [...this.marks.children])
+      if (o.name === name) {
+        this.dispose(o);
+        this.marks.remove(o);
+      }
   }
 
   setPath(path: PathJson | null, show: ShowFlags): void {
@@ -297,7 +301,7 @@ export class Viewer {
 
   private dot(p: number[], c: THREE.Color): THREE.Object3D {
     const s = new THREE.Mesh(new THREE.SphereGeometry(this.size / 100, 16, 12), new THREE.MeshBasicMaterial({ color: c }));
-    s.position.set(p[0]!, p[1]!, p[2]!);
+    s.position.fromArray(p);
     return s;
   }
 
@@ -374,7 +378,10 @@ export class Viewer {
   }
 
   private clear(g: THREE.Group): void {
-    for (const o of [...g.children]) this.dispose(o), g.remove(o);
+    for (const o of [...g.children]) {
+      this.dispose(o);
+      g.remove(o);
+    }
   }
 
   destroy(): void {
@@ -550,7 +557,7 @@ export class ViewServer {
       hit: (hit) => this.post({ type: "hit", hit }),
       placed: (xy) => this.post({ type: "placed", xy }),
     };
-    this.viewer = new Viewer(req.canvas, surface as Surface, out, req);
+    this.viewer = new Viewer(req.canvas, surface, out, req);
   }
 
   private info(v: Viewer): { renderer: string; thread: "worker" | "page" } {

@@ -23,18 +23,26 @@ async function makeBigStl() {
   const z = (i, j) => 40 * Math.sin(i / 90) * Math.cos(j / 130);
   let o = 84;
   const put = (pts) => {
-    buf.writeFloatLE(0, o), buf.writeFloatLE(0, o + 4), buf.writeFloatLE(1, o + 8);
+    (buf.writeFloatLE(0, o), buf.writeFloatLE(0, o + 4), buf.writeFloatLE(1, o + 8));
     o += 12;
     for (const [i, j] of pts) {
-      buf.writeFloatLE(i * h, o), buf.writeFloatLE(j * h, o + 4), buf.writeFloatLE(z(i, j), o + 8);
+      (buf.writeFloatLE(i * h, o), buf.writeFloatLE(j * h, o + 4), buf.writeFloatLE(z(i, j), o + 8));
       o += 12;
     }
     o += 2;
   };
   for (let i = 0; i < N; i++)
     for (let j = 0; j < N; j++) {
-      put([[i, j], [i + 1, j], [i + 1, j + 1]]);
-      put([[i, j], [i + 1, j + 1], [i, j + 1]]);
+      put([
+        [i, j],
+        [i + 1, j],
+        [i + 1, j + 1],
+      ]);
+      put([
+        [i, j],
+        [i + 1, j + 1],
+        [i, j + 1],
+      ]);
     }
   await writeFile(file, buf);
 }
@@ -50,7 +58,11 @@ before(async () => {
   await waitStatus(page, /Loaded winglet_holes\.stl|Restored/);
   // MFT_RENDER=page: the same measure with the view drawn on the page (the fallback without OffscreenCanvas).
   if (process.env.MFT_RENDER === "page") await plannerOnPage(page);
-  if (process.env.MFT_DISPLAY_TRIANGLES) await page.evaluate((n) => (document.querySelector("mft-planner").client.displayTriangles = n), Number(process.env.MFT_DISPLAY_TRIANGLES));
+  if (process.env.MFT_DISPLAY_TRIANGLES)
+    await page.evaluate(
+      (n) => (document.querySelector("mft-planner").client.displayTriangles = n),
+      Number(process.env.MFT_DISPLAY_TRIANGLES),
+    );
 });
 
 after(async () => {
@@ -62,7 +74,21 @@ test("1M triangles: load, draw and plan with no main-thread task over 100 ms", {
   await page.waitForTimeout(1000);
   // MFT_TRACE=1: a Chrome trace of the measured part, to find what the long tasks are.
   const trace = process.env.MFT_TRACE ? join(results, "big-mesh-trace.json") : null;
-  if (trace) await browser.startTracing(page, { path: trace, categories: ["devtools.timeline", "disabled-by-default-devtools.timeline", "toplevel", "v8.execute", "blink", "gpu", "cc", "viz", "disabled-by-default-v8.cpu_profiler"] });
+  if (trace)
+    await browser.startTracing(page, {
+      path: trace,
+      categories: [
+        "devtools.timeline",
+        "disabled-by-default-devtools.timeline",
+        "toplevel",
+        "v8.execute",
+        "blink",
+        "gpu",
+        "cc",
+        "viz",
+        "disabled-by-default-v8.cpu_profiler",
+      ],
+    });
   const now = () => page.evaluate(() => performance.now());
   const since = await now();
   const t0 = Date.now();
@@ -96,7 +122,10 @@ test("1M triangles: load, draw and plan with no main-thread task over 100 ms", {
     await page.mouse.move(x + 120, y + 30, { steps: 6 });
     await page.mouse.up();
     const after = await pageXY(page, corner);
-    orbit = { movedPx: Math.round(Math.hypot(after.x - before.x, after.y - before.y)), duringPlan: !(await page.evaluate(() => window.__planned)) };
+    orbit = {
+      movedPx: Math.round(Math.hypot(after.x - before.x, after.y - before.y)),
+      duringPlan: !(await page.evaluate(() => window.__planned)),
+    };
     await plan;
     planSeconds = (Date.now() - t1) / 1000;
     await page.waitForTimeout(1000);
@@ -106,9 +135,19 @@ test("1M triangles: load, draw and plan with no main-thread task over 100 ms", {
   const longest = Math.max(0, ...tasks.map((t) => t.duration));
   await page.screenshot({ path: join(results, "08-wave-1m.png") });
   // Each long task with the phase it fell in and its start (ms from the phase's start).
-  const phase = (t) => (t.start >= planning ? ["plan", planning] : t.start >= loaded ? ["draw", loaded] : ["load", since]);
+  const phase = (t) =>
+    t.start >= planning ? ["plan", planning] : t.start >= loaded ? ["draw", loaded] : ["load", since];
   const where = tasks.map((t) => `${phase(t)[0]}+${Math.round(t.start - phase(t)[1])}: ${Math.round(t.duration)} ms`);
-  const report = { triangles: 2 * N * N, loadSeconds, drawSeconds, planSeconds, longTasks: tasks.length, longestMs: longest, tasks: where, orbit };
+  const report = {
+    triangles: 2 * N * N,
+    loadSeconds,
+    drawSeconds,
+    planSeconds,
+    longTasks: tasks.length,
+    longestMs: longest,
+    tasks: where,
+    orbit,
+  };
   // The view's renderer and thread, from the view itself (render worker or page).
   const info = await page.evaluate(() => {
     const v = document.querySelector("mft-planner").viewer;
@@ -122,9 +161,13 @@ test("1M triangles: load, draw and plan with no main-thread task over 100 ms", {
   report.viewThread = info.thread;
   console.log("1M-triangle run:", JSON.stringify(report));
   await writeFile(join(results, "big-mesh.json"), JSON.stringify(report, null, 2));
-  assert.deepEqual(errors.filter((e) => !/Failed to load resource/.test(e)), []);
+  assert.deepEqual(
+    errors.filter((e) => !/Failed to load resource/.test(e)),
+    [],
+  );
   if (orbit) assert.ok(orbit.movedPx > 20, `a drag orbits the view (the corner moved ${orbit.movedPx} px)`);
-  if (process.env.MFT_RENDER !== "page") assert.ok(longest < 100, `longest main-thread task ${longest} ms (${where.join(", ")})`);
+  if (process.env.MFT_RENDER !== "page")
+    assert.ok(longest < 100, `longest main-thread task ${longest} ms (${where.join(", ")})`);
 });
 
 test("cancel stops a running plan; the restarted worker plans again", { timeout: 600000 }, async () => {
@@ -137,7 +180,8 @@ test("cancel stops a running plan; the restarted worker plans again", { timeout:
     // Cancel once the worker reports the plan started (its first progress call).
     const t0 = performance.now();
     await new Promise((r) => {
-      const tick = () => (el.shadowRoot.querySelector(".stage").textContent || performance.now() - t0 > 10000 ? r() : setTimeout(tick, 2));
+      const tick = () =>
+        el.shadowRoot.querySelector(".stage").textContent || performance.now() - t0 > 10000 ? r() : setTimeout(tick, 2);
       tick();
     });
     el.cancel();

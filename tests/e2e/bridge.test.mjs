@@ -18,7 +18,12 @@ let browser, context, bridge, sim, url, rsiPort;
 /** Starts a process; collects its output; kept in `procs` to be killed at the end. */
 function run(args) {
   const child = spawn(BIN, args, { cwd: repo, stdio: ["ignore", "pipe", "pipe"] });
-  const p = { child, out: "", err: "", exited: new Promise((r) => child.once("exit", (code, signal) => r({ code, signal }))) };
+  const p = {
+    child,
+    out: "",
+    err: "",
+    exited: new Promise((r) => child.once("exit", (code, signal) => r({ code, signal }))),
+  };
   child.stdout.on("data", (d) => (p.out += d));
   child.stderr.on("data", (d) => (p.err += d));
   procs.add(p);
@@ -48,14 +53,40 @@ async function stop(p) {
 }
 
 function startSim(pose) {
-  return run(["sim", "--target", `127.0.0.1:${rsiPort}`, "--cycles", "30000", "--start", pose.join(","), "--max-late", "1000", "--no-realtime"]);
+  return run([
+    "sim",
+    "--target",
+    `127.0.0.1:${rsiPort}`,
+    "--cycles",
+    "30000",
+    "--start",
+    pose.join(","),
+    "--max-late",
+    "1000",
+    "--no-realtime",
+  ]);
 }
 
 before(async () => {
   assert.ok(existsSync(join(dist, "index.html")), "www/dist is missing: run npm run build");
   assert.ok(existsSync(BIN), "target/release/mft-bridge is missing: run cargo build --release -p mft-bridge");
-  bridge = run(["--port", "0", "--rsi-port", "0", "--rsi-host", "127.0.0.1", "--www", dist, "--no-realtime", "--rsi-timeout-ms", "1000"]);
-  url = await until(() => /^open: (http:\/\/127\.0\.0\.1:\d+\/#token=\S+)$/m.exec(bridge.out)?.[1], "the bridge's open: line");
+  bridge = run([
+    "--port",
+    "0",
+    "--rsi-port",
+    "0",
+    "--rsi-host",
+    "127.0.0.1",
+    "--www",
+    dist,
+    "--no-realtime",
+    "--rsi-timeout-ms",
+    "1000",
+  ]);
+  url = await until(
+    () => /^open: (http:\/\/127\.0\.0\.1:\d+\/#token=\S+)$/m.exec(bridge.out)?.[1],
+    "the bridge's open: line",
+  );
   rsiPort = Number(/^rsi: udp:\/\/[\d.]+:(\d+)$/m.exec(bridge.out)[1]);
   browser = await launch();
   context = await browser.newContext({ viewport: { width: 1280, height: 1000 } });
@@ -71,7 +102,8 @@ after(async () => {
 
 let page, errors, first;
 const robot = (sel) => page.locator("mft-planner").locator(`.robot ${sel}`);
-const state = () => page.evaluate(() => document.querySelector("mft-planner").shadowRoot.querySelector(".rb-state").dataset.state);
+const state = () =>
+  page.evaluate(() => document.querySelector("mft-planner").shadowRoot.querySelector(".rb-state").dataset.state);
 const tele = () => page.evaluate(() => document.querySelector("mft-planner").robotPanel.tele);
 const shot = async (name) => {
   await robot("").scrollIntoViewIfNeeded();
@@ -83,7 +115,10 @@ test("the page served by the bridge shows the Robot panel, connected with the pr
   const plain = await browser.newContext();
   ({ page, errors } = await openPage(plain, url.replace(/#.*/, "")));
   await waitStatus(page, /Loaded winglet_holes\.stl/);
-  assert.equal(await page.evaluate(() => document.querySelector("mft-planner").shadowRoot.querySelector(".robot")), null);
+  assert.equal(
+    await page.evaluate(() => document.querySelector("mft-planner").shadowRoot.querySelector(".robot")),
+    null,
+  );
   await plain.close();
   ({ page, errors } = await openPage(context, url));
   await waitStatus(page, /Loaded winglet_holes\.stl/);
@@ -106,7 +141,9 @@ test("a curve on the plate is sent, started, paused, resumed and runs to 100 %",
   await root.locator("#f-distance").fill("30");
   await root.locator("button.plan").click();
   await waitStatus(page, /Planned curve/);
-  first = await page.evaluate(async () => JSON.parse((await document.querySelector("mft-planner").exportKrl()).pathJson).toolpath.poses[0]);
+  first = await page.evaluate(
+    async () => JSON.parse((await document.querySelector("mft-planner").exportKrl()).pathJson).toolpath.poses[0],
+  );
   sim = startSim([...first.p, ...first.abc]);
   await until(async () => /controller sending/.test(await shadowText(page, ".rb-rsi")), "RSI telegrams");
 
@@ -148,13 +185,23 @@ test("start away from the path start is refused with a readable message; approac
   await until(async () => (await tele())?.rsi?.connected === false, "the RSI session over");
   const sessions = (await tele()).rsi.sessions;
   sim = startSim([first.p[0] + 3, first.p[1], first.p[2], ...first.abc]);
-  await until(async () => (await tele())?.rsi?.sessions > sessions && (await tele()).rsi.connected, "a new RSI session");
+  await until(
+    async () => (await tele())?.rsi?.sessions > sessions && (await tele()).rsi.connected,
+    "a new RSI session",
+  );
   await until(() => robot(".rb-start").isEnabled(), "Start enabled");
   await robot(".rb-start").click();
   await until(() => robot(".rb-error").isVisible(), "the refusal");
-  assert.match(await shadowText(page, ".rb-error"), /^Start refused: robot is 3\.00 mm .*approach first \(far_from_start\)$/);
+  assert.match(
+    await shadowText(page, ".rb-error"),
+    /^Start refused: robot is 3\.00 mm .*approach first \(far_from_start\)$/,
+  );
   await robot(".rb-approach").click();
-  await until(async () => /at the path start/.test(await shadowText(page, ".rb-log")), "the approach done (bridge event)", 10000);
+  await until(
+    async () => /at the path start/.test(await shadowText(page, ".rb-log")),
+    "the approach done (bridge event)",
+    10000,
+  );
   assert.equal(await state(), "ready");
   await robot(".rb-start").click();
   await until(async () => (await state()) === "running", "running").catch(async (e) => {
@@ -164,8 +211,16 @@ test("start away from the path start is refused with a readable message; approac
   await until(async () => (await tele())?.progress > 0.2, "progress past 20 %", 30000);
   const cut = (await tele()).progress;
   await page.close();
-  await until(() => /stopping \(client connection lost\): decelerating on the path/.test(bridge.err), "the bridge stopping", 10000);
-  await until(() => /info stopped: at rest after stop \(client connection lost\)/.test(bridge.err), "the robot at rest", 10000);
+  await until(
+    () => /stopping \(client connection lost\): decelerating on the path/.test(bridge.err),
+    "the bridge stopping",
+    10000,
+  );
+  await until(
+    () => /info stopped: at rest after stop \(client connection lost\)/.test(bridge.err),
+    "the robot at rest",
+    10000,
+  );
   assert.ok(cut < 1);
   assert.deepEqual(errors, []);
 });

@@ -63,7 +63,15 @@ test("loadMesh, plan and exportKrl through the API, with events", async () => {
     } catch (e) {
       badError = e.message;
     }
-    return { info, plan, planError, krl, krlError, badError, events: events.map(([t, d]) => [t, d.message ?? d.name ?? null]) };
+    return {
+      info,
+      plan,
+      planError,
+      krl,
+      krlError,
+      badError,
+      events: events.map(([t, d]) => [t, d.message ?? d.name ?? null]),
+    };
   }, bytes);
   assert.equal(out.info.triangles, 9211);
   assert.equal(out.info.edges.length, 4);
@@ -83,5 +91,8 @@ test("loadMesh, plan and exportKrl through the API, with events", async () => {
   }
   assert.match(out.badError, /^tiny\.stl: /);
   await page.screenshot({ path: join(results, "10-host-page.png"), fullPage: true });
-  assert.deepEqual(errors.filter((e) => !/Failed to load resource/.test(e)), []);
+  assert.deepEqual(
+    errors.filter((e) => !/Failed to load resource/.test(e)),
+    [],
+  );
 });

@@ -33,7 +33,10 @@ export async function serve(root = dist) {
       const file = normalize(join(root, path));
       if (!file.startsWith(root)) throw new Error("outside");
       const body = await readFile(file);
-      res.writeHead(200, { "content-type": TYPES[extname(file)] ?? "application/octet-stream", "cache-control": "no-cache" });
+      res.writeHead(200, {
+        "content-type": TYPES[extname(file)] ?? "application/octet-stream",
+        "cache-control": "no-cache",
+      });
       res.end(body);
     } catch {
       res.writeHead(404, { "content-type": "text/plain" });
@@ -95,7 +98,10 @@ export function shadowText(page, sel, host = "mft-planner") {
 /** Waits until the planner's status line matches `re`. */
 export async function waitStatus(page, re, timeout = 60000) {
   await page.waitForFunction(
-    ([src, flags]) => new RegExp(src, flags).test(document.querySelector("mft-planner")?.shadowRoot?.querySelector(".stage-top")?.textContent ?? ""),
+    ([src, flags]) =>
+      new RegExp(src, flags).test(
+        document.querySelector("mft-planner")?.shadowRoot?.querySelector(".stage-top")?.textContent ?? "",
+      ),
     [re.source, re.flags],
     { timeout },
   );
@@ -143,5 +149,8 @@ export async function clickEdge(page, id) {
   }, id);
   const at = await pageXY(page, mid);
   await page.mouse.click(at.x, at.y);
-  await page.waitForFunction((i) => document.querySelector("mft-planner").shadowRoot.querySelector("#edge").value === String(i), id);
+  await page.waitForFunction(
+    (i) => document.querySelector("mft-planner").shadowRoot.querySelector("#edge").value === String(i),
+    id,
+  );
 }

@@ -5,7 +5,18 @@ import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { readFile } from "node:fs/promises";
 import { join } from "node:path";
-import { launch, serve, openPage, shadowText, waitStatus, canvasPixels, pageXY, clickEdge, meshes, results } from "./harness.mjs";
+import {
+  launch,
+  serve,
+  openPage,
+  shadowText,
+  waitStatus,
+  canvasPixels,
+  pageXY,
+  clickEdge,
+  meshes,
+  results,
+} from "./harness.mjs";
 
 let browser, server, context, page, errors, caps;
 
@@ -28,7 +39,9 @@ test("first visit opens the bundled winglet with its numbered edges", async () =
   await waitStatus(page, /Loaded winglet_holes\.stl/);
   caps = await page.evaluate(() => document.querySelector("mft-planner").caps);
   assert.match(await shadowText(page, ".file"), /9,211 triangles/);
-  const labels = await page.evaluate(() => [...document.querySelector("mft-planner").shadowRoot.querySelectorAll(".edge-label")].map((e) => e.textContent));
+  const labels = await page.evaluate(() =>
+    [...document.querySelector("mft-planner").shadowRoot.querySelectorAll(".edge-label")].map((e) => e.textContent),
+  );
   assert.deepEqual(labels, ["#1", "#2", "#3", "#4"]);
   await shot("01-winglet-first-visit");
 });
@@ -47,7 +60,9 @@ test("planning draws the passes and the KRL downloads", async (t) => {
   await root.locator("#f-first_offset").fill("25");
   if (!caps.raster) {
     await root.locator("button.plan").click();
-    await page.waitForFunction(() => !document.querySelector("mft-planner").shadowRoot.querySelector(".message").hidden);
+    await page.waitForFunction(
+      () => !document.querySelector("mft-planner").shadowRoot.querySelector(".message").hidden,
+    );
     assert.match(await shadowText(page, ".message .text"), /not available in this build/);
     await shot("03-plan-not-available");
     t.skip("raster kernel not in this build: the page says so");
@@ -60,13 +75,17 @@ test("planning draws the passes and the KRL downloads", async (t) => {
   const path = await page.evaluate(() => JSON.parse(document.querySelector("mft-planner").pathJsonText));
   assert.ok(path.passes.length > 0);
   // Pixels where pass points are drawn differ from the same spots with the path hidden.
-  const pts = path.passes.flatMap((p) => p.segments.flatMap((s) => s.points.filter((_, i) => i % 7 === 3))).slice(0, 60);
+  const pts = path.passes
+    .flatMap((p) => p.segments.flatMap((s) => s.points.filter((_, i) => i % 7 === 3)))
+    .slice(0, 60);
   const xy = [];
   for (const p of pts) xy.push(await pageXY(page, p));
   const canvasXY = xy.map((q) => ({ x: q.cx, y: q.cy }));
   await page.waitForTimeout(200);
   const withPath = await canvasPixels(page, canvasXY);
-  await page.evaluate(() => document.querySelector("mft-planner").viewer.setPath(null, { normals: false, frames: false }));
+  await page.evaluate(() =>
+    document.querySelector("mft-planner").viewer.setPath(null, { normals: false, frames: false }),
+  );
   await page.waitForTimeout(200);
   const without = await canvasPixels(page, canvasXY);
   await page.evaluate(() => {
@@ -92,10 +111,18 @@ test("planning draws the passes and the KRL downloads", async (t) => {
   const text = await readFile(await main.path(), "utf8");
   assert.match(text, /^&ACCESS RVP\r\n/);
   assert.match(text, /DEF plate_holes\( \)/);
-  assert.match(text, /PTP \{X [-0-9.]+,Y [-0-9.]+,Z [-0-9.]+,A [-0-9.]+,B [-0-9.]+,C [-0-9.]+,S 'B[01]{3}',T 'B[01]{6}'\}/);
+  assert.match(
+    text,
+    /PTP \{X [-0-9.]+,Y [-0-9.]+,Z [-0-9.]+,A [-0-9.]+,B [-0-9.]+,C [-0-9.]+,S 'B[01]{3}',T 'B[01]{6}'\}/,
+  );
   // The motion lines are in the program or its modules.
-  const all = await Promise.all(downloads.filter((d) => d.suggestedFilename().endsWith(".src")).map(async (d) => readFile(await d.path(), "utf8")));
-  assert.ok(all.some((t) => /\r\nLIN \{X [-0-9.]+,Y [-0-9.]+,Z [-0-9.]+,A [-0-9.]+,B [-0-9.]+,C [-0-9.]+\} C_DIS\r\n/.test(t)), "LIN ... C_DIS lines");
+  const all = await Promise.all(
+    downloads.filter((d) => d.suggestedFilename().endsWith(".src")).map(async (d) => readFile(await d.path(), "utf8")),
+  );
+  assert.ok(
+    all.some((t) => /\r\nLIN \{X [-0-9.]+,Y [-0-9.]+,Z [-0-9.]+,A [-0-9.]+,B [-0-9.]+,C [-0-9.]+\} C_DIS\r\n/.test(t)),
+    "LIN ... C_DIS lines",
+  );
   // The CSV of the timed robot poses (fetched from the worker on click).
   const shown = downloads.length;
   await root.locator("button.export-csv").click();
@@ -103,7 +130,10 @@ test("planning draws the passes and the KRL downloads", async (t) => {
   const csv = downloads.slice(shown).find((d) => d.suggestedFilename() === "plate_holes.csv");
   assert.ok(csv, `plate_holes.csv among ${downloads.slice(shown).map((d) => d.suggestedFilename())}`);
   const rows = (await readFile(await csv.path(), "utf8")).trim().split(/\r?\n/);
-  assert.ok(rows.length > 10 && rows.slice(1).every((r) => r.split(",").length === 8), `CSV rows: ${rows.slice(0, 3).join(" | ")}`);
+  assert.ok(
+    rows.length > 10 && rows.slice(1).every((r) => r.split(",").length === 8),
+    `CSV rows: ${rows.slice(0, 3).join(" | ")}`,
+  );
 });
 
 test("a reload restores the last session", async () => {
@@ -112,7 +142,11 @@ test("a reload restores the last session", async () => {
   await waitStatus(page, /Restored the last session: plate_holes\.stl/);
   const state = await page.evaluate(() => {
     const el = document.querySelector("mft-planner");
-    return { edge: el.shadowRoot.querySelector("#edge").value, step: el.shadowRoot.querySelector("#f-step").value, json: el.pathJsonText };
+    return {
+      edge: el.shadowRoot.querySelector("#edge").value,
+      step: el.shadowRoot.querySelector("#f-step").value,
+      json: el.pathJsonText,
+    };
   });
   assert.equal(state.edge, "2");
   assert.equal(state.step, "50");
@@ -146,8 +180,14 @@ test("a corrupt file shows the library's message and the page keeps working", as
   await shot("06-corrupt-file");
   await planner().locator("input.open").setInputFiles(join(meshes, "winglet_holes.stl"));
   await waitStatus(page, /Loaded winglet_holes\.stl/);
-  assert.equal(await page.evaluate(() => document.querySelector("mft-planner").shadowRoot.querySelector(".message").hidden), true);
-  assert.deepEqual(errors.filter((e) => !/Failed to load resource/.test(e)), []);
+  assert.equal(
+    await page.evaluate(() => document.querySelector("mft-planner").shadowRoot.querySelector(".message").hidden),
+    true,
+  );
+  assert.deepEqual(
+    errors.filter((e) => !/Failed to load resource/.test(e)),
+    [],
+  );
 });
 
 test("a mesh dropped onto the view opens", async () => {
@@ -227,6 +267,9 @@ test("the layout stacks on a narrow screen and controls work by keyboard", async
   await planner().locator("#kind").selectOption("raster");
   await planner().locator("#kind").focus();
   await page.keyboard.press("ArrowDown");
-  assert.equal(await page.evaluate(() => document.querySelector("mft-planner").shadowRoot.querySelector("#kind").value), "curve");
+  assert.equal(
+    await page.evaluate(() => document.querySelector("mft-planner").shadowRoot.querySelector("#kind").value),
+    "curve",
+  );
   await planner().locator("#kind").selectOption("raster");
 });

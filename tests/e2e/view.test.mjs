@@ -31,7 +31,12 @@ const bbox = () => page.evaluate(() => document.querySelector("mft-planner").mes
 test("the view draws in a render worker; the page holds no display buffers", async () => {
   const state = await page.evaluate(async () => {
     const el = document.querySelector("mft-planner");
-    return { thread: el.viewer.thread, info: await el.viewer.info(), keys: Object.keys(el.mesh), three: "__THREE__" in window };
+    return {
+      thread: el.viewer.thread,
+      info: await el.viewer.info(),
+      keys: Object.keys(el.mesh),
+      three: "__THREE__" in window,
+    };
   });
   assert.equal(state.thread, "worker");
   assert.equal(state.info.thread, "worker");
@@ -56,15 +61,28 @@ function screenshotPixels(png, points) {
 
 test("the frames the render worker draws reach the screen", async () => {
   const [lo, hi] = await bbox();
-  const mid = await pageXY(page, [0, 1, 2].map((k) => (lo[k] + hi[k]) / 2));
+  const mid = await pageXY(
+    page,
+    [0, 1, 2].map((k) => (lo[k] + hi[k]) / 2),
+  );
   const box = await page.locator("mft-planner").locator("canvas").boundingBox();
-  const spots = [{ x: mid.cx, y: mid.cy }, { x: 3, y: 3 }];
+  const spots = [
+    { x: mid.cx, y: mid.cy },
+    { x: 3, y: 3 },
+  ];
   const gl = (await canvasPixels(page, spots)).map((w) => w.slice(16, 20)); // the middle of each 3 x 3 window
   const shot = await page.screenshot({ clip: box });
   const screen = await screenshotPixels(shot, spots);
   assert.deepEqual(gl[1].slice(0, 3), [0xf4, 0xf6, 0xf8], "background in the corner");
-  assert.ok(gl[0].slice(0, 3).some((v, k) => Math.abs(v - gl[1][k]) > 20), `the part at the centre: ${gl[0]}`);
-  for (const i of [0, 1]) assert.ok(gl[i].slice(0, 3).every((v, k) => Math.abs(v - screen[i][k]) <= 3), `screen ${screen[i]} = drawn ${gl[i]}`);
+  assert.ok(
+    gl[0].slice(0, 3).some((v, k) => Math.abs(v - gl[1][k]) > 20),
+    `the part at the centre: ${gl[0]}`,
+  );
+  for (const i of [0, 1])
+    assert.ok(
+      gl[i].slice(0, 3).every((v, k) => Math.abs(v - screen[i][k]) <= 3),
+      `screen ${screen[i]} = drawn ${gl[i]}`,
+    );
 });
 
 test("wheel zooms and a right-drag pans the view through the worker", async () => {
@@ -84,7 +102,10 @@ test("wheel zooms and a right-drag pans the view through the worker", async () =
   const c1 = await pageXY(page, lo);
   const dx = c1.x - c0.x;
   const dy = c1.y - c0.y;
-  assert.ok(Math.abs(dx - 100) < 25 && Math.abs(dy - 50) < 25, `panned with the pointer: moved ${dx.toFixed(0)}, ${dy.toFixed(0)} px`);
+  assert.ok(
+    Math.abs(dx - 100) < 25 && Math.abs(dy - 50) < 25,
+    `panned with the pointer: moved ${dx.toFixed(0)}, ${dy.toFixed(0)} px`,
+  );
   assert.ok(Math.abs((await spread(lo, hi)) - d1) < d1 * 0.05, "a pan keeps the scale");
 });
 
@@ -95,20 +116,29 @@ test("without a render worker the same view draws on the page: pick, plan, pixel
   await clickEdge(page, 2);
   const caps = await page.evaluate(() => document.querySelector("mft-planner").caps);
   if (!caps.raster) return;
-  const path = await page.evaluate(async () => JSON.parse(await document.querySelector("mft-planner").plan({ kind: "raster", edge: 2, step: 60 })));
-  const pts = path.passes.flatMap((p) => p.segments.flatMap((s) => s.points.filter((_, i) => i % 7 === 3))).slice(0, 40);
+  const path = await page.evaluate(async () =>
+    JSON.parse(await document.querySelector("mft-planner").plan({ kind: "raster", edge: 2, step: 60 })),
+  );
+  const pts = path.passes
+    .flatMap((p) => p.segments.flatMap((s) => s.points.filter((_, i) => i % 7 === 3)))
+    .slice(0, 40);
   const xy = [];
   for (const p of pts) {
     const q = await pageXY(page, p);
     xy.push({ x: q.cx, y: q.cy });
   }
   const withPath = await canvasPixels(page, xy);
-  await page.evaluate(() => document.querySelector("mft-planner").viewer.setPath(null, { normals: false, frames: false }));
+  await page.evaluate(() =>
+    document.querySelector("mft-planner").viewer.setPath(null, { normals: false, frames: false }),
+  );
   const without = await canvasPixels(page, xy);
   const changed = withPath.filter((c, i) => c.some((v, k) => Math.abs(v - without[i][k]) > 30)).length;
   assert.ok(changed > pts.length * 0.8, `${changed} of ${pts.length} pass pixels changed`);
   assert.equal(await page.evaluate(() => "__THREE__" in window), false, "three.js leaves no global on the page");
-  assert.deepEqual(errors.filter((e) => !/Failed to load resource/.test(e)), []);
+  assert.deepEqual(
+    errors.filter((e) => !/Failed to load resource/.test(e)),
+    [],
+  );
 });
 
 /** A fresh page in its own context, `setup(context)` first; resolves once the sample is in. */
@@ -124,18 +154,31 @@ async function freshPage(setup) {
 async function drawnOnPage(p) {
   const info = await p.evaluate(() => document.querySelector("mft-planner").viewer.info());
   const [lo, hi] = await p.evaluate(() => document.querySelector("mft-planner").mesh.bbox);
-  const mid = await p.evaluate(async (m) => document.querySelector("mft-planner").viewer.screenOf(m), [0, 1, 2].map((k) => (lo[k] + hi[k]) / 2));
+  const mid = await p.evaluate(
+    async (m) => document.querySelector("mft-planner").viewer.screenOf(m),
+    [0, 1, 2].map((k) => (lo[k] + hi[k]) / 2),
+  );
   const [px] = await p.evaluate((pt) => document.querySelector("mft-planner").viewer.pixels([pt]), mid);
   return { thread: info.thread, part: px.slice(0, 3).some((v, k) => Math.abs(v - [0xf4, 0xf6, 0xf8][k]) > 20) };
 }
 
 test("with no OffscreenCanvas, or a render worker that cannot start, the view draws on the page", async () => {
-  const noOffscreen = await freshPage((c) => c.addInitScript(() => delete HTMLCanvasElement.prototype.transferControlToOffscreen));
+  const noOffscreen = await freshPage((c) =>
+    c.addInitScript(() => delete HTMLCanvasElement.prototype.transferControlToOffscreen),
+  );
   assert.deepEqual(await drawnOnPage(noOffscreen.page), { thread: "page", part: true });
-  assert.deepEqual(noOffscreen.errors.filter((e) => !/Failed to load resource/.test(e)), []);
+  assert.deepEqual(
+    noOffscreen.errors.filter((e) => !/Failed to load resource/.test(e)),
+    [],
+  );
   await noOffscreen.context.close();
-  const blocked = await freshPage((c) => c.route(/render-worker[^/]*\.js/, (r) => r.fulfill({ status: 404, body: "" })));
+  const blocked = await freshPage((c) =>
+    c.route(/render-worker[^/]*\.js/, (r) => r.fulfill({ status: 404, body: "" })),
+  );
   assert.deepEqual(await drawnOnPage(blocked.page), { thread: "page", part: true });
-  assert.deepEqual(blocked.errors.filter((e) => !/Failed to load resource/.test(e)), []);
+  assert.deepEqual(
+    blocked.errors.filter((e) => !/Failed to load resource/.test(e)),
+    [],
+  );
   await blocked.context.close();
 });

@@ -1,6 +1,17 @@
 // The page's side of the worker: promise calls, progress, and cancel
 // (terminate the worker, start a fresh one, reload the mesh into it).
-import type { Capabilities, Krl, KrlSummary, LoadOptions, MeshBuffers, MeshSummary, PathKind, Pick, Reply, Request } from "./protocol";
+import type {
+  Capabilities,
+  Krl,
+  KrlSummary,
+  LoadOptions,
+  MeshBuffers,
+  MeshSummary,
+  PathKind,
+  Pick,
+  Reply,
+  Request,
+} from "./protocol";
 
 type Pending = {
   resolve: (v: { value: unknown; ms: number }) => void;
@@ -123,9 +134,14 @@ export class KernelClient {
     this.start();
     if (this.mesh) {
       const { blob, name, options } = this.mesh;
-      this.meshLoaded = this.call({ op: "load", blob, name, options, displayTriangles: this.displayTriangles, display: "none" }).catch(
-        () => undefined,
-      );
+      this.meshLoaded = this.call({
+        op: "load",
+        blob,
+        name,
+        options,
+        displayTriangles: this.displayTriangles,
+        display: "none",
+      }).catch(() => undefined);
     }
   }
 

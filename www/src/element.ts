@@ -4,7 +4,17 @@
 import { KernelClient, Cancelled } from "./client";
 import { CSS } from "./styles";
 import { FIELDS, checkField, checkRequest, defaults, kernelParams, krlRequest, type UiParams } from "./params";
-import type { Capabilities, Hit, Krl, KrlSummary, LoadOptions, MeshSummary, PathInfo, PathJson, PathKind } from "./protocol";
+import type {
+  Capabilities,
+  Hit,
+  Krl,
+  KrlSummary,
+  LoadOptions,
+  MeshSummary,
+  PathInfo,
+  PathJson,
+  PathKind,
+} from "./protocol";
 import { SessionStore } from "./session";
 import { baseName, download, toCsv } from "./exports";
 import { View } from "./view";
@@ -25,7 +35,12 @@ export interface PlannerOptions {
 }
 
 /** What `plan()` accepts: the kind, the picks and any field (step, standoff, ...). */
-export type PlanRequest = Partial<{ kind: PathKind; edge: number; edgeB: number; centre: [number, number, number] | { point: [number, number, number] } | { hole: number } }> &
+export type PlanRequest = Partial<{
+  kind: PathKind;
+  edge: number;
+  edgeB: number;
+  centre: [number, number, number] | { point: [number, number, number] } | { hole: number };
+}> &
   Record<string, unknown>;
 
 export interface MeshInfo {
@@ -37,7 +52,8 @@ export interface MeshInfo {
   warnings: string[];
 }
 
-const html = (s: TemplateStringsArray, ...v: unknown[]) => s.reduce((a, b, i) => a + b + (i < v.length ? String(v[i]) : ""), "");
+const html = (s: TemplateStringsArray, ...v: unknown[]) =>
+  s.reduce((a, b, i) => a + b + (i < v.length ? String(v[i]) : ""), "");
 
 function esc(s: string): string {
   return s.replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" })[c] ?? c);
@@ -88,7 +104,12 @@ export class MftPlanner extends HTMLElement {
     this.started = true;
     this.render();
     // The view draws in its own worker unless it cannot (or `render="page"`).
-    const view = new View(this.$(".view"), this.$(".labels"), (h) => void this.onHit(h), this.getAttribute("render") === "page" ? "page" : undefined);
+    const view = new View(
+      this.$(".view"),
+      this.$(".labels"),
+      (h) => void this.onHit(h),
+      this.getAttribute("render") === "page" ? "page" : undefined,
+    );
     this.viewer = view;
     // Display buffers go from the planning worker straight to the view.
     this.client = new KernelClient(
@@ -124,7 +145,8 @@ export class MftPlanner extends HTMLElement {
       this.store = new SessionStore("last");
       const s = await this.store.load();
       if (s) {
-        if (s.params) this.params = { ...defaults(), ...s.params, values: { ...defaults().values, ...s.params.values } };
+        if (s.params)
+          this.params = { ...defaults(), ...s.params, values: { ...defaults().values, ...s.params.values } };
         this.syncForm();
         if (s.units) this.$<HTMLSelectElement>("#units").value = s.units;
         if (await this.openBlob(s.blob, s.name, false)) {
@@ -351,7 +373,12 @@ export class MftPlanner extends HTMLElement {
     const url = bridgeUrl(location, this.getAttribute("bridge"));
     if (!url) return;
     this.$(".panel").insertAdjacentHTML("beforeend", ROBOT_HTML);
-    this.robotPanel = new RobotPanel(this.$(".robot"), url, () => this.timedToolpath(), () => this.pathJson !== null && !this.busy);
+    this.robotPanel = new RobotPanel(
+      this.$(".robot"),
+      url,
+      () => this.timedToolpath(),
+      () => this.pathJson !== null && !this.busy,
+    );
   }
 
   /** The current plan linked and timed for the robot (as for KRL export): the poses the bridge streams. */
@@ -390,7 +417,12 @@ export class MftPlanner extends HTMLElement {
   private async onHit(h: Hit): Promise<void> {
     if (!this.mesh || this.busy) return;
     if ("edge" in h && this.mode === "edge") {
-      if (this.params.kind === "point" && this.params.edge !== null && this.params.edge !== h.edge && this.params.edgeB === null)
+      if (
+        this.params.kind === "point" &&
+        this.params.edge !== null &&
+        this.params.edge !== h.edge &&
+        this.params.edgeB === null
+      )
         this.params.edgeB = h.edge;
       else this.params.edge = h.edge;
       this.syncForm();
@@ -402,7 +434,8 @@ export class MftPlanner extends HTMLElement {
     const hit = await this.client!.pick(ray.origin, ray.direction).catch(() => null);
     if (!hit) return;
     const p = hit.point;
-    this.$(".readout").textContent = `face ${hit.face}  x ${fmt(p[0], 2)}  y ${fmt(p[1], 2)}  z ${fmt(p[2], 2)} mm  n (${hit.normal.map((c) => fmt(c, 3)).join(", ")})`;
+    this.$(".readout").textContent =
+      `face ${hit.face}  x ${fmt(p[0], 2)}  y ${fmt(p[1], 2)}  z ${fmt(p[2], 2)} mm  n (${hit.normal.map((c) => fmt(c, 3)).join(", ")})`;
     if (this.mode === "centre") {
       this.params.centre = p;
       this.params.centreHole = null;
@@ -428,8 +461,12 @@ export class MftPlanner extends HTMLElement {
         <label for="f-${f.key}" title="${esc(f.help)}">${esc(f.label)}</label>
         <span class="field"><input id="f-${f.key}" name="${f.key}" inputmode="decimal" autocomplete="off"
           aria-describedby="unit-${f.key}" title="${esc(f.help)}"><span class="unit" id="unit-${f.key}">${f.unit}</span></span></div>`;
-    const fields = FIELDS.filter((f) => f.group === "plan").map(row).join("");
-    const motion = FIELDS.filter((f) => f.group === "motion").map(row).join("");
+    const fields = FIELDS.filter((f) => f.group === "plan")
+      .map(row)
+      .join("");
+    const motion = FIELDS.filter((f) => f.group === "motion")
+      .map(row)
+      .join("");
     this.root.innerHTML = html`<style>${CSS}</style>
 <div class="app">
   <header>
@@ -598,7 +635,9 @@ export class MftPlanner extends HTMLElement {
 
   private setMode(m: Mode): void {
     this.mode = m;
-    this.root.querySelectorAll<HTMLButtonElement>(".modes button").forEach((b) => b.setAttribute("aria-pressed", String(b.dataset.mode === m)));
+    this.root
+      .querySelectorAll<HTMLButtonElement>(".modes button")
+      .forEach((b) => b.setAttribute("aria-pressed", String(b.dataset.mode === m)));
   }
 
   private showFlags() {
@@ -615,15 +654,27 @@ export class MftPlanner extends HTMLElement {
     const edges = this.mesh?.edges ?? [];
     const opts = (sel: number | null) =>
       `<option value="">—</option>` +
-      edges.map((e) => `<option value="${e.id}"${e.id === sel ? " selected" : ""}>#${e.id} (${fmt(e.length, 0)} mm)</option>`).join("");
+      edges
+        .map(
+          (e) => `<option value="${e.id}"${e.id === sel ? " selected" : ""}>#${e.id} (${fmt(e.length, 0)} mm)</option>`,
+        )
+        .join("");
     this.$("#edge").innerHTML = opts(p.edge);
     this.$("#edgeB").innerHTML = opts(p.edgeB);
     const holes = (this.mesh?.loops ?? []).filter((l) => l.kind === "hole").length;
     this.$("#centreOf").innerHTML =
       `<option value="point">Picked point</option>` +
-      Array.from({ length: holes }, (_, i) => `<option value="${i + 1}"${p.centreHole === i + 1 ? " selected" : ""}>Hole #${i + 1} barycentre</option>`).join("");
-    this.root.querySelectorAll<HTMLInputElement>("#cx, #cy, #cz").forEach((el) => (el.disabled = p.centreHole !== null));
-    ["cx", "cy", "cz"].forEach((id, i) => (this.$<HTMLInputElement>(`#${id}`).value = p.centre ? fmt(p.centre[i]!, 1).replace(/,/g, "") : ""));
+      Array.from(
+        { length: holes },
+        (_, i) =>
+          `<option value="${i + 1}"${p.centreHole === i + 1 ? " selected" : ""}>Hole #${i + 1} barycentre</option>`,
+      ).join("");
+    this.root
+      .querySelectorAll<HTMLInputElement>("#cx, #cy, #cz")
+      .forEach((el) => (el.disabled = p.centreHole !== null));
+    ["cx", "cy", "cz"].forEach(
+      (id, i) => (this.$<HTMLInputElement>(`#${id}`).value = p.centre ? fmt(p.centre[i]!, 1).replace(/,/g, "") : ""),
+    );
     for (const f of FIELDS) {
       const el = this.$<HTMLInputElement>(`#f-${f.key}`);
       if (this.root.activeElement !== el) {
@@ -631,10 +682,14 @@ export class MftPlanner extends HTMLElement {
         el.value = v === null || v === undefined ? "" : String(v);
       }
     }
-    this.root.querySelectorAll<HTMLElement>("[data-kinds]").forEach((r) => (r.hidden = !(r.dataset.kinds ?? "").split(" ").includes(p.kind)));
-    this.root.querySelectorAll<HTMLButtonElement>(".edges button").forEach((b) =>
-      b.setAttribute("aria-pressed", String(Number(b.dataset.edge) === p.edge || Number(b.dataset.edge) === p.edgeB)),
-    );
+    this.root
+      .querySelectorAll<HTMLElement>("[data-kinds]")
+      .forEach((r) => (r.hidden = !(r.dataset.kinds ?? "").split(" ").includes(p.kind)));
+    this.root
+      .querySelectorAll<HTMLButtonElement>(".edges button")
+      .forEach((b) =>
+        b.setAttribute("aria-pressed", String(Number(b.dataset.edge) === p.edge || Number(b.dataset.edge) === p.edgeB)),
+      );
     this.viewer?.highlight(p.edge, p.kind === "point" ? p.edgeB : null);
     void this.store?.saveState({ params: p });
   }
@@ -645,12 +700,17 @@ export class MftPlanner extends HTMLElement {
     this.$(".file").textContent = `${m.name} · ${m.triangles.toLocaleString("en-GB")} triangles`;
     const holes = m.loops.filter((l) => l.kind === "hole").length;
     const [lo, hi] = m.bbox;
-    const drawn = m.displayTriangles < m.triangles ? `<dt>Drawn</dt><dd title="The view shows a simplified copy; picking and planning use every triangle">${m.displayTriangles.toLocaleString("en-GB")} (simplified)</dd>` : "";
+    const drawn =
+      m.displayTriangles < m.triangles
+        ? `<dt>Drawn</dt><dd title="The view shows a simplified copy; picking and planning use every triangle">${m.displayTriangles.toLocaleString("en-GB")} (simplified)</dd>`
+        : "";
     this.$(".part-stats").innerHTML = html`<dt>Triangles</dt><dd>${m.triangles.toLocaleString("en-GB")}</dd>${drawn}
       <dt>Area</dt><dd>${fmt(m.area / 1e6, 3)} m²</dd><dt>Size</dt><dd>${[0, 1, 2].map((i) => fmt(hi[i]! - lo[i]!, 0)).join(" × ")} mm</dd>
       <dt>Edges · holes</dt><dd>${m.edges.length} · ${holes}</dd>`;
     const edges = this.$(".edges");
-    edges.innerHTML = m.edges.map((e) => `<button data-edge="${e.id}" aria-pressed="false">#${e.id} · ${fmt(e.length, 0)} mm</button>`).join("");
+    edges.innerHTML = m.edges
+      .map((e) => `<button data-edge="${e.id}" aria-pressed="false">#${e.id} · ${fmt(e.length, 0)} mm</button>`)
+      .join("");
     edges.querySelectorAll<HTMLButtonElement>("button").forEach((b) =>
       b.addEventListener("click", () => {
         this.params.edge = Number(b.dataset.edge);
@@ -662,14 +722,18 @@ export class MftPlanner extends HTMLElement {
 
   private showCaps(): void {
     if (!this.caps) return;
-    const missing = Object.entries(this.caps).filter(([, v]) => !v).map(([k]) => k);
+    const missing = Object.entries(this.caps)
+      .filter(([, v]) => !v)
+      .map(([k]) => k);
     this.$(".caps").textContent = missing.length ? `Not in this build yet: ${missing.join(", ")}` : "";
   }
 
   private showResult(): void {
     const dl = this.$(".result");
     const path = this.pathInfo;
-    ["export-krl", "export-json", "export-csv"].forEach((c) => (this.$<HTMLButtonElement>(`.${c}`).disabled = !path || this.busy));
+    ["export-krl", "export-json", "export-csv"].forEach(
+      (c) => (this.$<HTMLButtonElement>(`.${c}`).disabled = !path || this.busy),
+    );
     if (!path) dl.innerHTML = "<dt>No plan yet</dt><dd></dd>";
     else {
       const s = path.stats;
@@ -685,7 +749,12 @@ export class MftPlanner extends HTMLElement {
     for (const w of this.robot?.warnings ?? []) items.push(this.robotWarning(w));
     for (const r of this.mesh?.repairs ?? []) items.push({ text: r, kind: "repair" });
     const ul = this.$(".warnings");
-    ul.innerHTML = items.map((w, i) => `<li class="${w.kind}"><button data-i="${i}">${w.kind === "repair" ? "Repaired: " : "⚠ "}${esc(w.text)}</button></li>`).join("");
+    ul.innerHTML = items
+      .map(
+        (w, i) =>
+          `<li class="${w.kind}"><button data-i="${i}">${w.kind === "repair" ? "Repaired: " : "⚠ "}${esc(w.text)}</button></li>`,
+      )
+      .join("");
     ul.querySelectorAll<HTMLButtonElement>("button").forEach((b) =>
       b.addEventListener("click", () => {
         const w = items[Number(b.dataset.i)];
@@ -713,7 +782,9 @@ export class MftPlanner extends HTMLElement {
   }
 
   private showResultButtons(): void {
-    ["export-krl", "export-json", "export-csv"].forEach((c) => (this.$<HTMLButtonElement>(`.${c}`).disabled = !this.pathJson || this.busy));
+    ["export-krl", "export-json", "export-csv"].forEach(
+      (c) => (this.$<HTMLButtonElement>(`.${c}`).disabled = !this.pathJson || this.busy),
+    );
     this.robotPanel?.planChanged();
   }
 

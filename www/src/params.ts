@@ -82,7 +82,8 @@ export function checkRequest(p: UiParams, edges: number): string[] {
   const out: string[] = [];
   if (p.kind !== "spiral") {
     if (p.edge === null) out.push("Reference edge: click an edge of the part (or choose one in the list)");
-    else if (p.edge < 1 || p.edge > edges) out.push(`Reference edge: #${p.edge} does not exist (the part has ${edges})`);
+    else if (p.edge < 1 || p.edge > edges)
+      out.push(`Reference edge: #${p.edge} does not exist (the part has ${edges})`);
   }
   if (p.kind === "point") {
     if (p.edgeB === null) out.push("Edge B: choose the second edge");

@@ -95,7 +95,15 @@ export type Capabilities = Record<"load" | "raster" | "curve" | "point" | "spira
 export type Request =
   | { id: number; op: "init" }
   | { id: number; op: "display"; port: MessagePort }
-  | { id: number; op: "load"; blob: Blob; name: string; options: LoadOptions; displayTriangles?: number; display?: Display }
+  | {
+      id: number;
+      op: "load";
+      blob: Blob;
+      name: string;
+      options: LoadOptions;
+      displayTriangles?: number;
+      display?: Display;
+    }
   | { id: number; op: "plan"; kind: PathKind; params: Record<string, unknown> }
   | { id: number; op: "krl"; json: string; params: Record<string, unknown>; summary?: boolean }
   | { id: number; op: "pick"; origin: [number, number, number]; direction: [number, number, number] };
@@ -119,7 +127,11 @@ export interface PathJson {
   kind: PathKind;
   mesh: { name: string; triangles: number };
   params: Record<string, unknown>;
-  passes: { index: number; kind?: "regular" | "fill" | "closing"; segments: { points: number[][]; normals: number[][]; faces: number[] }[] }[];
+  passes: {
+    index: number;
+    kind?: "regular" | "fill" | "closing";
+    segments: { points: number[][]; normals: number[][]; faces: number[] }[];
+  }[];
   toolpath?: { poses: { p: number[]; abc: number[]; t: number; v: number; kind: "scan" | "link" }[] };
   warnings?: unknown[];
 }

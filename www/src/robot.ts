@@ -12,7 +12,10 @@ export interface ToolPose {
 }
 
 /** Where the bridge's WebSocket is, from the page address; null when the page is not served by a bridge. */
-export function bridgeUrl(loc: { hash: string; search: string; host: string; protocol: string }, attr: string | null = null): string | null {
+export function bridgeUrl(
+  loc: { hash: string; search: string; host: string; protocol: string },
+  attr: string | null = null,
+): string | null {
   const hash = new URLSearchParams(loc.hash.replace(/^#/, ""));
   const query = new URLSearchParams(loc.search);
   const token = hash.get("token") ?? query.get("token");
@@ -153,7 +156,8 @@ export class RobotPanel {
     private readonly hasPlan: () => boolean,
   ) {
     this.q(".rb-send").addEventListener("click", () => void this.send());
-    for (const t of ["approach", "start", "pause", "resume", "stop"] as const) this.q(`.rb-${t}`).addEventListener("click", () => this.request(t));
+    for (const t of ["approach", "start", "pause", "resume", "stop"] as const)
+      this.q(`.rb-${t}`).addEventListener("click", () => this.request(t));
     this.q(".rb-reconnect").addEventListener("click", () => this.connect());
     this.connect();
   }
@@ -218,7 +222,8 @@ export class RobotPanel {
     } catch {
       return this.showError("the bridge sent a message that is not JSON");
     }
-    if (m.v !== 1) return this.showError(`the bridge speaks protocol version ${String(m.v)}; this page speaks version 1`);
+    if (m.v !== 1)
+      return this.showError(`the bridge speaks protocol version ${String(m.v)}; this page speaks version 1`);
     switch (m.type) {
       case "hello":
         this.hello = m as unknown as Hello;
@@ -254,7 +259,10 @@ export class RobotPanel {
     this.hideError();
     if (what === "load") {
       this.loaded = { poses: Number(m.poses), duration: Number(m.duration) };
-      this.addLog("info", `Path loaded: ${this.loaded.poses.toLocaleString("en-GB")} poses, ${num(this.loaded.duration, 1)} s`);
+      this.addLog(
+        "info",
+        `Path loaded: ${this.loaded.poses.toLocaleString("en-GB")} poses, ${num(this.loaded.duration, 1)} s`,
+      );
     }
   }
 
@@ -297,7 +305,8 @@ export class RobotPanel {
 
   private request(type: string, fields: Record<string, unknown> = {}): void {
     const ws = this.ws;
-    if (!ws || ws.readyState !== WebSocket.OPEN) return this.showError(`${REQUEST_TEXT[type] ?? type}: not connected to the bridge`);
+    if (!ws || ws.readyState !== WebSocket.OPEN)
+      return this.showError(`${REQUEST_TEXT[type] ?? type}: not connected to the bridge`);
     const id = this.nextId++;
     this.pending.set(id, type);
     ws.send(JSON.stringify({ v: 1, type, id, ...fields }));
@@ -315,11 +324,24 @@ export class RobotPanel {
     const open = this.conn === "open";
     const t = this.tele;
     this.q(".rb-conn").textContent =
-      this.conn === "open" ? `connected${this.hello ? ` · ${this.hello.bridge}, ${this.hello.correction}, ${this.hello.cycle_ms} ms` : ""}` : this.conn === "connecting" ? "connecting…" : this.conn === "lost" ? "connection lost" : "not connected";
+      this.conn === "open"
+        ? `connected${this.hello ? ` · ${this.hello.bridge}, ${this.hello.correction}, ${this.hello.cycle_ms} ms` : ""}`
+        : this.conn === "connecting"
+          ? "connecting…"
+          : this.conn === "lost"
+            ? "connection lost"
+            : "not connected";
     this.q(".rb-conn").dataset.conn = this.conn;
     const rsi = t?.rsi;
-    this.q(".rb-rsi").textContent = !open || !t ? "—" : rsi?.connected ? `controller sending (${rsi.packets.toLocaleString("en-GB")} telegrams${rsi.realtime ? ", real-time" : ""})` : "no controller (waiting for RSI telegrams)";
-    const fault = t?.fault ? ` · fault: ${t.fault === "rsi_lost_during_motion" ? "controller went silent mid-path; start again" : t.fault}` : "";
+    this.q(".rb-rsi").textContent =
+      !open || !t
+        ? "—"
+        : rsi?.connected
+          ? `controller sending (${rsi.packets.toLocaleString("en-GB")} telegrams${rsi.realtime ? ", real-time" : ""})`
+          : "no controller (waiting for RSI telegrams)";
+    const fault = t?.fault
+      ? ` · fault: ${t.fault === "rsi_lost_during_motion" ? "controller went silent mid-path; start again" : t.fault}`
+      : "";
     const stop = t?.state === "stopped" && t.last_stop ? ` (${STOP_TEXT[t.last_stop] ?? t.last_stop})` : "";
     this.q(".rb-state").textContent = open && t ? `${STATE_TEXT[t.state] ?? t.state}${stop}${fault}` : "—";
     this.q(".rb-state").dataset.state = open && t ? t.state : "";
@@ -340,7 +362,8 @@ export class RobotPanel {
     const p = t?.progress ?? 0;
     const bar = this.q<HTMLProgressElement>(".rb-progress");
     bar.value = Math.min(1, Math.max(0, p));
-    this.q(".rb-pct").textContent = t && t.duration ? `${Math.round(p * 100)} % · ${num(t.path_t, 1)} / ${num(t.duration, 1)} s` : "—";
+    this.q(".rb-pct").textContent =
+      t && t.duration ? `${Math.round(p * 100)} % · ${num(t.path_t, 1)} / ${num(t.duration, 1)} s` : "—";
     this.q(".rb-ferr").textContent = t ? `${num(t.following_error_mm, 3)} mm · ${num(t.following_error_deg, 3)}°` : "—";
     this.q(".rb-late").textContent = t ? `${t.late_packets}${t.clamped ? ` · ${t.clamped} clamped cycles` : ""}` : "—";
     this.q(".rb-cmd").textContent = pose(t?.commanded);

@@ -77,7 +77,9 @@ export class SessionStore {
 
   /** A new mesh: its bytes, and the state reset to `params` with no plan. */
   async saveMesh(name: string, blob: Blob, units: string | undefined, params: UiParams): Promise<void> {
-    await run("readwrite", (st) => st.put({ name, blob, units } satisfies MeshRecord, `${this.key}:mesh`)).catch(() => undefined);
+    await run("readwrite", (st) => st.put({ name, blob, units } satisfies MeshRecord, `${this.key}:mesh`)).catch(
+      () => undefined,
+    );
     await this.saveState({ params, pathJson: null });
   }
 

@@ -6,7 +6,18 @@
 // on the page, loaded on demand. Requests wait until that is decided.
 import { dropThreeGlobal } from "./guard";
 import { EDGE_COLOURS } from "./protocol";
-import type { Hit, MeshBuffers, MeshSummary, PathInfo, PathJson, ShowFlags, Vec3, ViewReply, ViewRequest, ViewSize } from "./protocol";
+import type {
+  Hit,
+  MeshBuffers,
+  MeshSummary,
+  PathInfo,
+  PathJson,
+  ShowFlags,
+  Vec3,
+  ViewReply,
+  ViewRequest,
+  ViewSize,
+} from "./protocol";
 import type { ViewServer } from "./viewer";
 
 export type Thread = "worker" | "page";
@@ -174,7 +185,11 @@ export class View {
         },
       });
     };
-    const on = <K extends keyof HTMLElementEventMap>(t: K, f: (e: HTMLElementEventMap[K]) => void, o?: AddEventListenerOptions) => {
+    const on = <K extends keyof HTMLElementEventMap>(
+      t: K,
+      f: (e: HTMLElementEventMap[K]) => void,
+      o?: AddEventListenerOptions,
+    ) => {
       c.addEventListener(t, f, o);
       this.undo.push(() => c.removeEventListener(t, f, o));
     };
@@ -217,7 +232,14 @@ export class View {
   setMesh(m: MeshSummary & Partial<MeshBuffers>, key: number | null): void {
     this.makeLabels(m);
     if (m.positions && m.normals && m.indices) {
-      const mesh = { positions: m.positions, normals: m.normals, indices: m.indices, bbox: m.bbox, loops: m.loops, edges: m.edges };
+      const mesh = {
+        positions: m.positions,
+        normals: m.normals,
+        indices: m.indices,
+        bbox: m.bbox,
+        loops: m.loops,
+        edges: m.edges,
+      };
       this.send({ op: "setMesh", mesh }, [m.positions.buffer, m.normals.buffer, m.indices.buffer] as ArrayBuffer[]);
     } else if (key !== null) this.send({ op: "setMesh", key });
     else throw new Error(`${m.name}: no display buffers for the view`);
@@ -265,7 +287,9 @@ export class View {
     const id = text === null ? 0 : this.nextPath++;
     this.shownPath = id;
     this.sentPath = null;
-    return this.ask((ask) => (text === null ? { op: "setPath", id, show, ask } : { op: "setPath", id, text, show, ask }));
+    return this.ask((ask) =>
+      text === null ? { op: "setPath", id, show, ask } : { op: "setPath", id, text, show, ask },
+    );
   }
 
   /** Draws a path object (null: none); one already sent is not sent again. */

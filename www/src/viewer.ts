@@ -169,7 +169,9 @@ export class Viewer {
     this.part.add(surface);
     for (const l of m.loops) {
       const lg = new THREE.BufferGeometry().setAttribute("position", new THREE.BufferAttribute(l.points, 3));
-      this.part.add(new THREE.Line(lg, new THREE.LineBasicMaterial({ color: l.kind === "outer" ? 0x333333 : 0x9a6a00 })));
+      this.part.add(
+        new THREE.Line(lg, new THREE.LineBasicMaterial({ color: l.kind === "outer" ? 0x333333 : 0x9a6a00 })),
+      );
     }
     m.edges.forEach((e, i) => {
       const colour = EDGE_COLOURS[i % EDGE_COLOURS.length] ?? 0;
@@ -194,7 +196,8 @@ export class Viewer {
     }
     this.clearKind("edge-glow");
     for (const e of this.edges)
-      if (e.id === edge || e.id === edgeB) this.marks.add(this.tube(e.points, e.id === edge ? 0xffcc00 : 0x00bcd4, "edge-glow"));
+      if (e.id === edge || e.id === edgeB)
+        this.marks.add(this.tube(e.points, e.id === edge ? 0xffcc00 : 0x00bcd4, "edge-glow"));
     this.request();
   }
 
@@ -212,7 +215,10 @@ export class Viewer {
   mark(p: Vec3 | null, name: string, colour: number): void {
     this.clearKind(name);
     if (p) {
-      const s = new THREE.Mesh(new THREE.SphereGeometry(this.size / 80, 16, 12), new THREE.MeshBasicMaterial({ color: colour }));
+      const s = new THREE.Mesh(
+        new THREE.SphereGeometry(this.size / 80, 16, 12),
+        new THREE.MeshBasicMaterial({ color: colour }),
+      );
       s.position.set(...p);
       s.name = name;
       this.marks.add(s);
@@ -261,7 +267,11 @@ export class Viewer {
             const T = new THREE.Vector3(q[0]! - r[0]!, q[1]! - r[1]!, q[2]! - r[2]!);
             T.addScaledVector(N, -T.dot(N)).normalize();
             const V = new THREE.Vector3().crossVectors(N, T);
-            for (const [axis, rgb] of [[T, [1, 0, 0]], [V, [0, 0.7, 0]], [N, [0, 0, 1]]] as const) {
+            for (const [axis, rgb] of [
+              [T, [1, 0, 0]],
+              [V, [0, 0.7, 0]],
+              [N, [0, 0, 1]],
+            ] as const) {
               frames.push(...p, p[0]! + axis.x * len, p[1]! + axis.y * len, p[2]! + axis.z * len);
               frameCol.push(...rgb, ...rgb);
             }
@@ -300,7 +310,10 @@ export class Viewer {
   }
 
   private dot(p: number[], c: THREE.Color): THREE.Object3D {
-    const s = new THREE.Mesh(new THREE.SphereGeometry(this.size / 100, 16, 12), new THREE.MeshBasicMaterial({ color: c }));
+    const s = new THREE.Mesh(
+      new THREE.SphereGeometry(this.size / 100, 16, 12),
+      new THREE.MeshBasicMaterial({ color: c }),
+    );
     s.position.fromArray(p);
     return s;
   }
@@ -308,7 +321,10 @@ export class Viewer {
   /** Looks at a point from the current direction. */
   focus(p: Vec3): void {
     const target = new THREE.Vector3(...p);
-    const offset = this.camera.position.clone().sub(this.controls.target).setLength(this.size * 0.8);
+    const offset = this.camera.position
+      .clone()
+      .sub(this.controls.target)
+      .setLength(this.size * 0.8);
     this.controls.target.copy(target);
     this.camera.position.copy(target).add(offset);
     this.controls.update();
@@ -393,7 +409,8 @@ export class Viewer {
 /** Whether WebGL2 (which three.js needs) works here on an OffscreenCanvas. */
 function probe(): ViewReply {
   try {
-    if (typeof OffscreenCanvas === "undefined") return { type: "probe", ok: false, message: "no OffscreenCanvas in workers" };
+    if (typeof OffscreenCanvas === "undefined")
+      return { type: "probe", ok: false, message: "no OffscreenCanvas in workers" };
     const gl = new OffscreenCanvas(1, 1).getContext("webgl2");
     if (!gl) return { type: "probe", ok: false, message: "no WebGL2 in workers" };
     gl.getExtension("WEBGL_lose_context")?.loseContext();
@@ -479,10 +496,17 @@ export class ViewServer {
     if (req.op === "port") return this.attach(req.port);
     if (req.op === "probe") return this.post(probe());
     // The caller waiting on an answer (if any) gets the error.
-    const id = req.op === "setPath" ? req.ask : req.op === "screenOf" || req.op === "pixels" || req.op === "info" ? req.id : undefined;
+    const id =
+      req.op === "setPath"
+        ? req.ask
+        : req.op === "screenOf" || req.op === "pixels" || req.op === "info"
+          ? req.id
+          : undefined;
     this.queue = this.queue
       .then(() => this.handle(req))
-      .catch((e: unknown) => this.post({ type: "error", id, message: `view: ${e instanceof Error ? e.message : String(e)}` }));
+      .catch((e: unknown) =>
+        this.post({ type: "error", id, message: `view: ${e instanceof Error ? e.message : String(e)}` }),
+      );
   }
 
   /** The planning worker's port (a fresh one after each cancel). An older
@@ -527,7 +551,10 @@ export class ViewServer {
         return v.mark(req.p, req.name, req.colour);
       case "setPath": {
         if (req.id !== 0 && req.id !== this.path.id)
-          this.path = { id: req.id, path: req.text !== undefined ? (JSON.parse(req.text) as PathJson) : (req.path ?? null) };
+          this.path = {
+            id: req.id,
+            path: req.text !== undefined ? (JSON.parse(req.text) as PathJson) : (req.path ?? null),
+          };
         const path = req.id === 0 ? null : this.path.path;
         v.setPath(path, req.show);
         if (req.ask !== undefined) this.post({ type: "answer", id: req.ask, value: path ? pathInfo(path) : null });

@@ -31,7 +31,10 @@ function route(mesh: MeshView, display: Display | undefined): unknown {
   if (!display || display === "reply" || (typeof display === "object" && !displayPort)) return mesh;
   const { positions, normals, indices, ...summary } = mesh;
   if (typeof display === "object") {
-    const msg: DisplayMessage = { key: display.key, mesh: { positions, normals, indices, bbox: summary.bbox, loops: summary.loops, edges: summary.edges } };
+    const msg: DisplayMessage = {
+      key: display.key,
+      mesh: { positions, normals, indices, bbox: summary.bbox, loops: summary.loops, edges: summary.edges },
+    };
     displayPort!.postMessage(msg, [positions.buffer, normals.buffer, indices.buffer] as ArrayBuffer[]);
   }
   return summary;
@@ -61,7 +64,15 @@ self.onmessage = async (ev: MessageEvent<Request>) => {
         value = capabilities();
         break;
       case "load":
-        value = route(p.loadMesh(new Uint8Array(await req.blob.arrayBuffer()), req.name, req.options, req.displayTriangles) as MeshView, req.display);
+        value = route(
+          p.loadMesh(
+            new Uint8Array(await req.blob.arrayBuffer()),
+            req.name,
+            req.options,
+            req.displayTriangles,
+          ) as MeshView,
+          req.display,
+        );
         break;
       case "plan":
         value = p.plan(req.kind, req.params, (progress: number, stage: string) =>

@@ -17,6 +17,17 @@ export default defineConfig(
       globals: globals.browser,
     },
   },
+  {
+    // Lint runs before the build, so the wasm bindings it imports (www/pkg) may not be made yet:
+    // their types are then unknown, and these rules would flag every call into them.
+    files: ["www/src/worker.ts"],
+    rules: {
+      "@typescript-eslint/no-unsafe-assignment": "off",
+      "@typescript-eslint/no-unsafe-call": "off",
+      "@typescript-eslint/no-unsafe-member-access": "off",
+      "@typescript-eslint/no-unsafe-return": "off",
+    },
+  },
   // The vite configs run in Node, outside www/tsconfig.json (which has no Node types).
   { files: ["www/*.ts"], extends: [tseslint.configs.recommended] },
   {

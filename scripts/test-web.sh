@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The web tests: the wasm surface in headless Chromium (wasm-pack test),
-# then the page built and driven by Playwright (tests/e2e). Run
-# scripts/setup-web.sh first.
+# the lint (eslint, prettier --check), then the page built and driven by
+# Playwright (tests/e2e). Run scripts/setup-web.sh first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export PATH="$PWD/node_modules/.bin:$HOME/.cargo/bin:$PATH"
@@ -10,6 +10,9 @@ mkdir -p test-results
 
 echo "== wasm-pack test --headless --chrome"
 wasm-pack test --headless --chrome --release --test wasm
+
+echo "== npm run lint"
+npm run lint
 
 echo "== npm run build"
 npm run build

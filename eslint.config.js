@@ -20,7 +20,7 @@ export default defineConfig(
   {
     // Lint runs before the build, so the wasm bindings it imports (www/pkg) may not be made yet:
     // their types are then unknown, and these rules would flag every call into them.
-    files: ["www/src/worker.ts"],
+    files: ["www/src/kernel-worker.ts"],
     rules: {
       "@typescript-eslint/no-unsafe-assignment": "off",
       "@typescript-eslint/no-unsafe-call": "off",

@@ -104,7 +104,7 @@ let page, errors, first;
 const robot = (sel) => page.locator("mft-planner").locator(`.robot ${sel}`);
 const state = () =>
   page.evaluate(() => document.querySelector("mft-planner").shadowRoot.querySelector(".rb-state").dataset.state);
-const tele = () => page.evaluate(() => document.querySelector("mft-planner").robotPanel.tele);
+const tele = () => page.evaluate(() => document.querySelector("mft-planner").bridgePanel.tele);
 const shot = async (name) => {
   await robot("").scrollIntoViewIfNeeded();
   await page.screenshot({ path: join(results, `${name}.png`) });

@@ -1,7 +1,7 @@
 // <mft-planner>: the whole planner as a custom element in a shadow root.
 // The page is one full-window element; host pages embed the same element
 // (library bundle) and drive it through its methods and events.
-import { KernelClient, Cancelled } from "./client";
+import { KernelClient, Cancelled } from "./kernel-client";
 import { CSS } from "./styles";
 import { FIELDS, checkField, checkRequest, defaults, kernelParams, krlRequest, type UiParams } from "./params";
 import type {
@@ -18,7 +18,7 @@ import type {
 import { SessionStore } from "./session";
 import { baseName, download, toCsv } from "./exports";
 import { View } from "./view";
-import { bridgeUrl, RobotPanel, ROBOT_HTML, type ToolPose } from "./robot";
+import { bridgeUrl, BridgePanel, BRIDGE_PANEL_HTML, type ToolPose } from "./bridge-panel";
 
 type Mode = "edge" | "centre" | "read";
 
@@ -77,7 +77,7 @@ export class MftPlanner extends HTMLElement {
   private viewer: View | null = null;
   private store: SessionStore | null = null;
   private caps: Capabilities | null = null;
-  private robotPanel: RobotPanel | null = null;
+  private bridgePanel: BridgePanel | null = null;
   private mesh: MeshSummary | null = null;
   private blob: Blob | null = null;
   private name = "";
@@ -113,19 +113,19 @@ export class MftPlanner extends HTMLElement {
     this.viewer = view;
     // Display buffers go from the planning worker straight to the view.
     this.client = new KernelClient(
-      () => new Worker(new URL("./worker.ts", import.meta.url), { type: "module" }),
+      () => new Worker(new URL("./kernel-worker.ts", import.meta.url), { type: "module" }),
       (port) => view.attachPort(port),
     );
     const cap = Number(this.getAttribute("display-triangles"));
     if (cap > 0) this.client.displayTriangles = cap;
     this.bind();
-    this.startRobotPanel();
+    this.startBridgePanel();
     this.ready = this.boot();
   }
 
   disconnectedCallback(): void {
-    this.robotPanel?.dispose();
-    this.robotPanel = null;
+    this.bridgePanel?.dispose();
+    this.bridgePanel = null;
     this.client?.dispose();
     this.viewer?.destroy();
     this.client = null;
@@ -359,7 +359,7 @@ export class MftPlanner extends HTMLElement {
     this.robotError = null;
     this.pathJson = json;
     this.showResult();
-    this.robotPanel?.planChanged();
+    this.bridgePanel?.planChanged();
   }
 
   /** The current path, parsed on first use (the page itself needs only its summary). */
@@ -369,11 +369,11 @@ export class MftPlanner extends HTMLElement {
   }
 
   /** The "Robot" panel, when the page is served by mft-bridge (`#token=` or `?bridge=ws://…`, or the `bridge` attribute). */
-  private startRobotPanel(): void {
+  private startBridgePanel(): void {
     const url = bridgeUrl(location, this.getAttribute("bridge"));
     if (!url) return;
-    this.$(".panel").insertAdjacentHTML("beforeend", ROBOT_HTML);
-    this.robotPanel = new RobotPanel(
+    this.$(".panel").insertAdjacentHTML("beforeend", BRIDGE_PANEL_HTML);
+    this.bridgePanel = new BridgePanel(
       this.$(".robot"),
       url,
       () => this.timedToolpath(),
@@ -785,7 +785,7 @@ export class MftPlanner extends HTMLElement {
     ["export-krl", "export-json", "export-csv"].forEach(
       (c) => (this.$<HTMLButtonElement>(`.${c}`).disabled = !this.pathJson || this.busy),
     );
-    this.robotPanel?.planChanged();
+    this.bridgePanel?.planChanged();
   }
 
   private status(text: string): void {

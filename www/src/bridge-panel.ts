@@ -1,4 +1,4 @@
-// The "Robot" panel: the page's side of the mft-bridge WebSocket protocol
+// The bridge panel (headed "Robot"): the page's side of the mft-bridge WebSocket protocol
 // (bridge/PROTOCOL.md, version 1). Sends the timed toolpath, drives start /
 // pause / resume / stop, and shows the bridge's telemetry, throttled.
 
@@ -107,7 +107,7 @@ function pose(v: number[] | null | undefined): string {
   return ["X", "Y", "Z", "A", "B", "C"].map((k, i) => `${k} ${num(v[i], 2)}`).join("  ");
 }
 
-export const ROBOT_HTML = `<section class="robot" aria-labelledby="robot-h"><h2 id="robot-h">Robot</h2>
+export const BRIDGE_PANEL_HTML = `<section class="robot" aria-labelledby="robot-h"><h2 id="robot-h">Robot</h2>
   <dl class="rb-status">
     <dt>Bridge</dt><dd class="rb-conn" role="status" aria-live="polite">connecting…</dd>
     <dt>RSI</dt><dd class="rb-rsi">—</dd>
@@ -134,8 +134,8 @@ export const ROBOT_HTML = `<section class="robot" aria-labelledby="robot-h"><h2 
   <ul class="rb-log" aria-label="Bridge log"></ul>
 </section>`;
 
-/** The panel's behaviour; its markup (ROBOT_HTML) is already in `root`. */
-export class RobotPanel {
+/** The panel's behaviour; its markup (BRIDGE_PANEL_HTML) is already in `root`. */
+export class BridgePanel {
   private ws: WebSocket | null = null;
   private conn: Conn = "connecting";
   private hello: Hello | null = null;

@@ -136,7 +136,7 @@ export interface PathJson {
   warnings?: unknown[];
 }
 
-// ---- the view: the page (view.ts) and the viewer (viewer.ts), which runs
+// ---- the view: the page (view.ts) and the view server (view-server.ts), which runs
 // in the render worker (render-worker.ts) or, without OffscreenCanvas, on
 // the page. Both places speak these messages.
 

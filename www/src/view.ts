@@ -1,9 +1,9 @@
 // The page's side of the 3D view: the canvas, its edge labels and what the
-// element asks of the view. The viewer (viewer.ts) draws in the render
-// worker on an OffscreenCanvas, so the page neither holds the part's big
-// buffers nor runs GL; where a worker cannot draw WebGL (no OffscreenCanvas,
-// no WebGL2 in workers, or the worker does not start) the same viewer runs
-// on the page, loaded on demand. Requests wait until that is decided.
+// element asks of the view. The scene (scene.ts, run by view-server.ts)
+// draws in the render worker on an OffscreenCanvas, so the page neither
+// holds the part's big buffers nor runs GL; where a worker cannot draw WebGL
+// (no OffscreenCanvas, no WebGL2 in workers, or the worker does not start)
+// the same view server runs on the page, loaded on demand. Requests wait until that is decided.
 import { dropThreeGlobal } from "./guard";
 import { EDGE_COLOURS } from "./protocol";
 import type {
@@ -18,7 +18,7 @@ import type {
   ViewRequest,
   ViewSize,
 } from "./protocol";
-import type { ViewServer } from "./viewer";
+import type { ViewServer } from "./view-server";
 
 export type Thread = "worker" | "page";
 
@@ -29,7 +29,7 @@ function canTransfer(): boolean {
 
 export class View {
   readonly canvas: HTMLCanvasElement;
-  /** Where the viewer draws (null until the render worker has said whether it can). */
+  /** Where the scene draws (null until the render worker has said whether it can). */
   thread: Thread | null = null;
   /** The render worker while it answers whether it can draw. */
   private starting: Worker | null = null;
@@ -94,7 +94,7 @@ export class View {
   }
 
   private onPage(): void {
-    this.local = import("./viewer").then(({ ViewServer }) => {
+    this.local = import("./view-server").then(({ ViewServer }) => {
       dropThreeGlobal();
       return new ViewServer((r) => this.reply(r));
     });
@@ -245,7 +245,7 @@ export class View {
     else throw new Error(`${m.name}: no display buffers for the view`);
   }
 
-  /** The planning worker's end of the display channel goes to the viewer. */
+  /** The planning worker's end of the display channel goes to the view server. */
   attachPort(port: MessagePort): void {
     this.send({ op: "port", port }, [port]);
   }
@@ -325,7 +325,7 @@ export class View {
     return this.ask((id) => ({ op: "pixels", id, points }));
   }
 
-  /** The GL renderer string and where the viewer draws. */
+  /** The GL renderer string and where the scene draws. */
   info(): Promise<{ renderer: string; thread: Thread }> {
     return this.ask((id) => ({ op: "info", id }));
   }

@@ -1,38 +1,26 @@
-// The WebGL view (three.js): the shaded part, boundary loops, numbered
+// The WebGL scene (three.js): the shaded part, boundary loops, numbered
 // edges, passes as lines, normals and tool frames on demand, and picking.
-// The same code runs in the render worker on an OffscreenCanvas (events
-// arrive as messages) or on the page on a plain canvas (ViewServer below).
+// It draws in the render worker on an OffscreenCanvas or on the page on a
+// plain canvas, driven by the ViewServer (view-server.ts) either way.
 import * as THREE from "three";
 import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
 import { LineSegments2 } from "three/examples/jsm/lines/LineSegments2.js";
 import { LineSegmentsGeometry } from "three/examples/jsm/lines/LineSegmentsGeometry.js";
 import { LineMaterial } from "three/examples/jsm/lines/LineMaterial.js";
 import { EDGE_COLOURS } from "./protocol";
-import { pathInfo } from "./exports";
-import type {
-  DisplayMessage,
-  ForwardedEvent,
-  Hit,
-  MeshShape,
-  PathJson,
-  ShowFlags,
-  Vec3,
-  ViewReply,
-  ViewRequest,
-  ViewSize,
-} from "./protocol";
+import type { Hit, MeshShape, PathJson, ShowFlags, Vec3, ViewSize } from "./protocol";
 
 /** Most pass segments drawn as wide lines. */
 const FAT_LINE_SEGMENTS = 3000;
 
-/** Where the viewer's results go: to the page's picking and edge labels
- *  (the page makes the labels from the part's edges, the viewer places them). */
-export interface ViewerOutput {
+/** Where the scene's results go: to the page's picking and edge labels
+ *  (the page makes the labels from the part's edges, the scene places them). */
+export interface SceneOutput {
   hit(h: Hit): void;
   placed(xy: number[]): void;
 }
 
-/** What the viewer listens to: the canvas on the page, an EventSurface in the worker. */
+/** What the scene listens to: the canvas on the page, an EventSurface (event-surface.ts) in the worker. */
 type Surface = Pick<HTMLElement, "addEventListener" | "getBoundingClientRect">;
 
 function passColour(i: number, n: number): THREE.Color {
@@ -42,9 +30,10 @@ function passColour(i: number, n: number): THREE.Color {
 const nextFrame: (f: () => void) => number =
   typeof requestAnimationFrame === "function" ? (f) => requestAnimationFrame(f) : (f) => setTimeout(f, 16);
 
-export class Viewer {
+/** The part and its path drawn on one canvas, with orbit controls and click picking. */
+export class Scene {
   readonly renderer: THREE.WebGLRenderer;
-  private scene = new THREE.Scene();
+  private world = new THREE.Scene();
   private camera = new THREE.PerspectiveCamera(40, 1, 1, 1e6);
   private controls: OrbitControls;
   private part = new THREE.Group();
@@ -63,7 +52,7 @@ export class Viewer {
   constructor(
     canvas: HTMLCanvasElement | OffscreenCanvas,
     surface: Surface,
-    private readonly out: ViewerOutput,
+    private readonly out: SceneOutput,
     size: ViewSize,
   ) {
     this.renderer = new THREE.WebGLRenderer({ canvas, antialias: false, preserveDrawingBuffer: true });
@@ -72,11 +61,11 @@ export class Viewer {
     this.controls = new OrbitControls(this.camera, surface as HTMLElement);
     this.controls.addEventListener("change", () => this.request());
     this.controls.addEventListener("start", () => (this.moved = true));
-    this.scene.add(new THREE.HemisphereLight(0xffffff, 0x667788, 1.6));
+    this.world.add(new THREE.HemisphereLight(0xffffff, 0x667788, 1.6));
     const sun = new THREE.DirectionalLight(0xffffff, 1.6);
     sun.position.set(0.3, 0.4, 1);
     this.camera.add(sun);
-    this.scene.add(this.camera, this.part, this.pathGroup, this.marks);
+    this.world.add(this.camera, this.part, this.pathGroup, this.marks);
     this.listenForClicks(surface);
     this.resize(size);
   }
@@ -126,7 +115,7 @@ export class Viewer {
 
   /** RGBA of the drawn frame in a 3 x 3 window (rows top down) around each CSS point. */
   pixels(points: { x: number; y: number }[]): number[][] {
-    this.renderer.render(this.scene, this.camera);
+    this.renderer.render(this.world, this.camera);
     const gl = this.renderer.getContext();
     const k = this.renderer.getPixelRatio();
     const rows = gl.drawingBufferHeight;
@@ -370,7 +359,7 @@ export class Viewer {
     if (this.frame) return;
     this.frame = nextFrame(() => {
       this.frame = 0;
-      this.renderer.render(this.scene, this.camera);
+      this.renderer.render(this.world, this.camera);
       this.placeLabels();
     });
   }
@@ -406,193 +395,11 @@ export class Viewer {
   }
 }
 
-/** Whether WebGL2 (which three.js needs) works here on an OffscreenCanvas. */
-function probe(): ViewReply {
-  try {
-    if (typeof OffscreenCanvas === "undefined")
-      return { type: "probe", ok: false, message: "no OffscreenCanvas in workers" };
-    const gl = new OffscreenCanvas(1, 1).getContext("webgl2");
-    if (!gl) return { type: "probe", ok: false, message: "no WebGL2 in workers" };
-    gl.getExtension("WEBGL_lose_context")?.loseContext();
-    return { type: "probe", ok: true };
-  } catch (e) {
-    return { type: "probe", ok: false, message: e instanceof Error ? e.message : String(e) };
-  }
-}
-
+/** Distance from (px, py) to the segment from (ax, ay) to (bx, by). */
 function segmentDistance(px: number, py: number, ax: number, ay: number, bx: number, by: number): number {
   const dx = bx - ax;
   const dy = by - ay;
   const l2 = dx * dx + dy * dy;
   const t = l2 > 0 ? Math.max(0, Math.min(1, ((px - ax) * dx + (py - ay) * dy) / l2)) : 0;
   return Math.hypot(px - ax - t * dx, py - ay - t * dy);
-}
-
-type Listener = (e: ForwardedEvent & { preventDefault(): void; stopPropagation(): void }) => void;
-
-/** The canvas as OrbitControls and the click handler see it in the render
- *  worker: an event target fed with the page's forwarded events, its own
- *  `ownerDocument` (so the controls' document listeners get them too). */
-export class EventSurface {
-  private listeners = new Map<string, Set<Listener>>();
-  readonly style: Record<string, string> = {};
-  clientWidth = 1;
-  clientHeight = 1;
-
-  get ownerDocument(): EventSurface {
-    return this;
-  }
-
-  addEventListener(type: string, f: Listener): void {
-    let set = this.listeners.get(type);
-    if (!set) this.listeners.set(type, (set = new Set()));
-    set.add(f);
-  }
-
-  removeEventListener(type: string, f: Listener): void {
-    this.listeners.get(type)?.delete(f);
-  }
-
-  dispatch(e: ForwardedEvent): void {
-    const ev = { ...e, pageX: e.clientX, pageY: e.clientY, preventDefault() {}, stopPropagation() {} };
-    for (const f of [...(this.listeners.get(e.type) ?? [])]) f(ev);
-  }
-
-  getBoundingClientRect(): DOMRect {
-    const w = this.clientWidth;
-    const h = this.clientHeight;
-    return { left: 0, top: 0, x: 0, y: 0, width: w, height: h, right: w, bottom: h, toJSON: () => ({}) };
-  }
-
-  setPointerCapture(): void {}
-  releasePointerCapture(): void {}
-  hasPointerCapture(): boolean {
-    return false;
-  }
-  focus(): void {}
-  getRootNode(): EventSurface {
-    return this;
-  }
-}
-
-/**
- * Drives a Viewer from ViewRequest messages and answers with ViewReply
- * messages: the render worker's whole body, and the page's fallback view.
- * Requests run in order; a `setMesh` by key waits for its display buffers
- * to arrive on the planning worker's port.
- */
-export class ViewServer {
-  private viewer: Viewer | null = null;
-  private surface: EventSurface | null = null;
-  private queue: Promise<void> = Promise.resolve();
-  private port: MessagePort | null = null;
-  private meshes = new Map<number, MeshShape>();
-  private waiting = new Map<number, (m: MeshShape) => void>();
-  private path: { id: number; path: PathJson | null } = { id: 0, path: null };
-
-  constructor(private readonly post: (r: ViewReply) => void) {}
-
-  receive(req: ViewRequest): void {
-    if (req.op === "port") return this.attach(req.port);
-    if (req.op === "probe") return this.post(probe());
-    // The caller waiting on an answer (if any) gets the error.
-    const id =
-      req.op === "setPath"
-        ? req.ask
-        : req.op === "screenOf" || req.op === "pixels" || req.op === "info"
-          ? req.id
-          : undefined;
-    this.queue = this.queue
-      .then(() => this.handle(req))
-      .catch((e: unknown) =>
-        this.post({ type: "error", id, message: `view: ${e instanceof Error ? e.message : String(e)}` }),
-      );
-  }
-
-  /** The planning worker's port (a fresh one after each cancel). An older
-   *  port is not closed: a part it sent may still be on its way. */
-  private attach(port: MessagePort): void {
-    this.port = port;
-    port.onmessage = (ev: MessageEvent<DisplayMessage>) => {
-      const { key, mesh } = ev.data;
-      for (const k of this.meshes.keys()) if (k < key) this.meshes.delete(k);
-      const w = this.waiting.get(key);
-      if (w) {
-        this.waiting.delete(key);
-        w(mesh);
-      } else this.meshes.set(key, mesh);
-    };
-  }
-
-  private meshFor(key: number): Promise<MeshShape> {
-    const m = this.meshes.get(key);
-    if (m) {
-      this.meshes.delete(key);
-      return Promise.resolve(m);
-    }
-    return new Promise((resolve) => this.waiting.set(key, resolve));
-  }
-
-  private async handle(req: ViewRequest): Promise<void> {
-    if (req.op === "init") return this.init(req);
-    const v = this.viewer;
-    if (!v) throw new Error(`${req.op} before init`);
-    switch (req.op) {
-      case "resize":
-        if (this.surface) [this.surface.clientWidth, this.surface.clientHeight] = [req.width, req.height];
-        return v.resize(req);
-      case "event":
-        return this.surface?.dispatch(req.event);
-      case "setMesh":
-        return v.setMesh("key" in req ? await this.meshFor(req.key) : req.mesh);
-      case "highlight":
-        return v.highlight(req.edge, req.edgeB);
-      case "mark":
-        return v.mark(req.p, req.name, req.colour);
-      case "setPath": {
-        if (req.id !== 0 && req.id !== this.path.id)
-          this.path = {
-            id: req.id,
-            path: req.text !== undefined ? (JSON.parse(req.text) as PathJson) : (req.path ?? null),
-          };
-        const path = req.id === 0 ? null : this.path.path;
-        v.setPath(path, req.show);
-        if (req.ask !== undefined) this.post({ type: "answer", id: req.ask, value: path ? pathInfo(path) : null });
-        return;
-      }
-      case "focus":
-        return v.focus(req.p);
-      case "screenOf":
-        return this.post({ type: "answer", id: req.id, value: v.screenOf(req.p) });
-      case "pixels":
-        return this.post({ type: "answer", id: req.id, value: v.pixels(req.points) });
-      case "info":
-        return this.post({ type: "answer", id: req.id, value: this.info(v) });
-      case "destroy":
-        v.destroy();
-        this.port?.close();
-        this.viewer = null;
-        return;
-    }
-  }
-
-  private init(req: Extract<ViewRequest, { op: "init" }>): void {
-    const onPage = typeof HTMLCanvasElement !== "undefined" && req.canvas instanceof HTMLCanvasElement;
-    const surface = onPage ? (req.canvas as HTMLCanvasElement) : (this.surface = new EventSurface());
-    if (this.surface) [this.surface.clientWidth, this.surface.clientHeight] = [req.width, req.height];
-    const out: ViewerOutput = {
-      hit: (hit) => this.post({ type: "hit", hit }),
-      placed: (xy) => this.post({ type: "placed", xy }),
-    };
-    this.viewer = new Viewer(req.canvas, surface, out, req);
-  }
-
-  private info(v: Viewer): { renderer: string; thread: "worker" | "page" } {
-    const gl = v.renderer.getContext();
-    const ext = gl.getExtension("WEBGL_debug_renderer_info");
-    return {
-      renderer: String(ext ? gl.getParameter(ext.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER)),
-      thread: this.surface ? "worker" : "page",
-    };
-  }
 }

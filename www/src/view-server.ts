@@ -1,0 +1,142 @@
+// The view's message handler: runs the scene (scene.ts) for the page's View
+// (view.ts), in the render worker (render-worker.ts) or on the page itself.
+import { pathInfo } from "./exports";
+import { EventSurface } from "./event-surface";
+import { Scene, type SceneOutput } from "./scene";
+import type { DisplayMessage, MeshShape, PathJson, ViewReply, ViewRequest } from "./protocol";
+
+/** Whether WebGL2 (which three.js needs) works here on an OffscreenCanvas. */
+function probe(): ViewReply {
+  try {
+    if (typeof OffscreenCanvas === "undefined")
+      return { type: "probe", ok: false, message: "no OffscreenCanvas in workers" };
+    const gl = new OffscreenCanvas(1, 1).getContext("webgl2");
+    if (!gl) return { type: "probe", ok: false, message: "no WebGL2 in workers" };
+    gl.getExtension("WEBGL_lose_context")?.loseContext();
+    return { type: "probe", ok: true };
+  } catch (e) {
+    return { type: "probe", ok: false, message: e instanceof Error ? e.message : String(e) };
+  }
+}
+
+/**
+ * Drives a Scene from ViewRequest messages and answers with ViewReply
+ * messages: the render worker's whole body, and the page's fallback view.
+ * Requests run in order; a `setMesh` by key waits for its display buffers
+ * to arrive on the planning worker's port.
+ */
+export class ViewServer {
+  private scene: Scene | null = null;
+  private surface: EventSurface | null = null;
+  private queue: Promise<void> = Promise.resolve();
+  private port: MessagePort | null = null;
+  private meshes = new Map<number, MeshShape>();
+  private waiting = new Map<number, (m: MeshShape) => void>();
+  private path: { id: number; path: PathJson | null } = { id: 0, path: null };
+
+  constructor(private readonly post: (r: ViewReply) => void) {}
+
+  receive(req: ViewRequest): void {
+    if (req.op === "port") return this.attach(req.port);
+    if (req.op === "probe") return this.post(probe());
+    // The caller waiting on an answer (if any) gets the error.
+    const id =
+      req.op === "setPath"
+        ? req.ask
+        : req.op === "screenOf" || req.op === "pixels" || req.op === "info"
+          ? req.id
+          : undefined;
+    this.queue = this.queue
+      .then(() => this.handle(req))
+      .catch((e: unknown) =>
+        this.post({ type: "error", id, message: `view: ${e instanceof Error ? e.message : String(e)}` }),
+      );
+  }
+
+  /** The planning worker's port (a fresh one after each cancel). An older
+   *  port is not closed: a part it sent may still be on its way. */
+  private attach(port: MessagePort): void {
+    this.port = port;
+    port.onmessage = (ev: MessageEvent<DisplayMessage>) => {
+      const { key, mesh } = ev.data;
+      for (const k of this.meshes.keys()) if (k < key) this.meshes.delete(k);
+      const w = this.waiting.get(key);
+      if (w) {
+        this.waiting.delete(key);
+        w(mesh);
+      } else this.meshes.set(key, mesh);
+    };
+  }
+
+  private meshFor(key: number): Promise<MeshShape> {
+    const m = this.meshes.get(key);
+    if (m) {
+      this.meshes.delete(key);
+      return Promise.resolve(m);
+    }
+    return new Promise((resolve) => this.waiting.set(key, resolve));
+  }
+
+  private async handle(req: ViewRequest): Promise<void> {
+    if (req.op === "init") return this.init(req);
+    const v = this.scene;
+    if (!v) throw new Error(`${req.op} before init`);
+    switch (req.op) {
+      case "resize":
+        if (this.surface) [this.surface.clientWidth, this.surface.clientHeight] = [req.width, req.height];
+        return v.resize(req);
+      case "event":
+        return this.surface?.dispatch(req.event);
+      case "setMesh":
+        return v.setMesh("key" in req ? await this.meshFor(req.key) : req.mesh);
+      case "highlight":
+        return v.highlight(req.edge, req.edgeB);
+      case "mark":
+        return v.mark(req.p, req.name, req.colour);
+      case "setPath": {
+        if (req.id !== 0 && req.id !== this.path.id)
+          this.path = {
+            id: req.id,
+            path: req.text !== undefined ? (JSON.parse(req.text) as PathJson) : (req.path ?? null),
+          };
+        const path = req.id === 0 ? null : this.path.path;
+        v.setPath(path, req.show);
+        if (req.ask !== undefined) this.post({ type: "answer", id: req.ask, value: path ? pathInfo(path) : null });
+        return;
+      }
+      case "focus":
+        return v.focus(req.p);
+      case "screenOf":
+        return this.post({ type: "answer", id: req.id, value: v.screenOf(req.p) });
+      case "pixels":
+        return this.post({ type: "answer", id: req.id, value: v.pixels(req.points) });
+      case "info":
+        return this.post({ type: "answer", id: req.id, value: this.info(v) });
+      case "destroy":
+        v.destroy();
+        this.port?.close();
+        this.scene = null;
+        return;
+    }
+  }
+
+  private init(req: Extract<ViewRequest, { op: "init" }>): void {
+    const onPage = typeof HTMLCanvasElement !== "undefined" && req.canvas instanceof HTMLCanvasElement;
+    const surface = onPage ? (req.canvas as HTMLCanvasElement) : (this.surface = new EventSurface());
+    if (this.surface) [this.surface.clientWidth, this.surface.clientHeight] = [req.width, req.height];
+    const out: SceneOutput = {
+      hit: (hit) => this.post({ type: "hit", hit }),
+      placed: (xy) => this.post({ type: "placed", xy }),
+    };
+    this.scene = new Scene(req.canvas, surface, out, req);
+  }
+
+  private info(v: Scene): { renderer: string; thread: "worker" | "page" } {
+    const gl = v.renderer.getContext();
+    const ext = gl.getExtension("WEBGL_debug_renderer_info");
+    return {
+      renderer: String(ext ? gl.getParameter(ext.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER)),
+      thread: this.surface ? "worker" : "page",
+    };
+  }
+}

@@ -2,23 +2,17 @@
 // The page is one full-window element; host pages embed the same element
 // (library bundle) and drive it through its methods and events.
 import { KernelClient, Cancelled } from "./kernel-client";
-import { CSS } from "./styles";
-import { FIELDS, checkField, checkRequest, defaults, kernelParams, krlRequest, type UiParams } from "./params";
-import type {
-  Capabilities,
-  Hit,
-  Krl,
-  KrlSummary,
-  LoadOptions,
-  MeshSummary,
-  PathInfo,
-  PathJson,
-  PathKind,
-} from "./protocol";
+import { kernelParams, krlRequest, type UiParams } from "./params";
+import type { Capabilities, Hit, Krl, LoadOptions, MeshSummary, PathInfo, PathJson } from "./protocol";
 import { SessionStore } from "./session";
-import { baseName, download, toCsv } from "./exports";
+import { baseName } from "./exports";
 import { View } from "./view";
 import { bridgeUrl, BridgePanel, BRIDGE_PANEL_HTML, type ToolPose } from "./bridge-panel";
+import { ParamsPanel, type PlanRequest } from "./params-panel";
+import { ResultsPanel } from "./results-panel";
+import { find, fmt, template } from "./template";
+
+export type { PlanRequest };
 
 type Mode = "edge" | "centre" | "read";
 
@@ -34,15 +28,6 @@ export interface PlannerOptions {
   render?: "worker" | "page";
 }
 
-/** What `plan()` accepts: the kind, the picks and any field (step, standoff, ...). */
-export type PlanRequest = Partial<{
-  kind: PathKind;
-  edge: number;
-  edgeB: number;
-  centre: [number, number, number] | { point: [number, number, number] } | { hole: number };
-}> &
-  Record<string, unknown>;
-
 export interface MeshInfo {
   name: string;
   triangles: number;
@@ -52,21 +37,10 @@ export interface MeshInfo {
   warnings: string[];
 }
 
-const html = (s: TemplateStringsArray, ...v: unknown[]) =>
-  s.reduce((a, b, i) => a + b + (i < v.length ? String(v[i]) : ""), "");
-
-function esc(s: string): string {
-  return s.replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" })[c] ?? c);
-}
-
 /** Resolves in a task of its own: big steps after a plan (the session's
  *  copy, the robot program's request) then never add up to a long task. */
 function nextTask(): Promise<void> {
   return new Promise((resolve) => setTimeout(resolve, 0));
-}
-
-function fmt(v: number, digits = 1): string {
-  return v.toLocaleString("en-GB", { maximumFractionDigits: digits, minimumFractionDigits: digits });
 }
 
 export class MftPlanner extends HTMLElement {
@@ -81,7 +55,6 @@ export class MftPlanner extends HTMLElement {
   private mesh: MeshSummary | null = null;
   private blob: Blob | null = null;
   private name = "";
-  private params: UiParams = defaults();
   private pathJson: string | null = null;
   /** What the page shows of the current path (the view parses the path, not the page). */
   private pathInfo: PathInfo | null = null;
@@ -91,18 +64,49 @@ export class MftPlanner extends HTMLElement {
   private busy = false;
   private started = false;
   private pickPoint: [number, number, number] | null = null;
+  /** The pending update of the robot program after a motion field changed. */
+  private robotTimer = 0;
   /** Resolves once the first mesh (session or sample) is in, or failed. */
   ready: Promise<void> = Promise.resolve();
+
+  private readonly form: ParamsPanel;
+  private readonly results: ResultsPanel;
 
   constructor() {
     super();
     this.root = this.attachShadow({ mode: "open" });
+    this.form = new ParamsPanel(this.root, {
+      mesh: () => this.mesh,
+      view: () => this.viewer,
+      changed: (params) => void this.store?.saveState({ params }),
+      motionChanged: () => {
+        if (!this.pathJson) return;
+        clearTimeout(this.robotTimer);
+        this.robotTimer = window.setTimeout(() => void this.updateRobot(), 400);
+      },
+      kindChanged: (kind) => this.setMode(kind === "spiral" ? "centre" : "edge"),
+      plan: () => void this.runPlan(),
+    });
+    this.results = new ResultsPanel(this.root, {
+      view: () => this.viewer,
+      status: (text) => this.status(text),
+      fail: (stage, e) => this.fail(stage, e),
+      pathJson: () => this.pathJson,
+      path: () => this.path,
+      fileName: () => this.name,
+      exportKrl: () => this.exportKrl(),
+    });
+  }
+
+  /** The parameters being edited (the parameters panel's). */
+  private get params(): UiParams {
+    return this.form.params;
   }
 
   connectedCallback(): void {
     if (this.started) return;
     this.started = true;
-    this.render();
+    this.root.innerHTML = template();
     // The view draws in its own worker unless it cannot (or `render="page"`).
     const view = new View(
       this.$(".view"),
@@ -119,6 +123,8 @@ export class MftPlanner extends HTMLElement {
     const cap = Number(this.getAttribute("display-triangles"));
     if (cap > 0) this.client.displayTriangles = cap;
     this.bind();
+    this.form.bind();
+    this.results.bind();
     this.startBridgePanel();
     this.ready = this.boot();
   }
@@ -136,7 +142,7 @@ export class MftPlanner extends HTMLElement {
   private async boot(): Promise<void> {
     try {
       this.caps = await this.client!.capabilities();
-      this.showCaps();
+      this.results.showCaps(this.caps);
     } catch (e) {
       this.fail("start", e);
       return;
@@ -145,9 +151,8 @@ export class MftPlanner extends HTMLElement {
       this.store = new SessionStore("last");
       const s = await this.store.load();
       if (s) {
-        if (s.params)
-          this.params = { ...defaults(), ...s.params, values: { ...defaults().values, ...s.params.values } };
-        this.syncForm();
+        if (s.params) this.form.restore(s.params);
+        this.form.sync();
         if (s.units) this.$<HTMLSelectElement>("#units").value = s.units;
         if (await this.openBlob(s.blob, s.name, false)) {
           if (s.pathJson) {
@@ -174,7 +179,7 @@ export class MftPlanner extends HTMLElement {
 
   /** Plans with the current parameters overridden by `request`; resolves to the path JSON text. */
   async plan(request: PlanRequest = {}): Promise<string> {
-    this.applyRequest(request);
+    this.form.apply(request);
     const json = await this.runPlan();
     if (json === null) throw new Error(this.lastError ?? "planning failed");
     return json;
@@ -233,16 +238,13 @@ export class MftPlanner extends HTMLElement {
       this.blob = blob;
       this.name = name;
       if (fresh) {
-        this.params.edge = null;
-        this.params.edgeB = null;
-        this.params.centre = null;
-        this.params.centreHole = null;
+        this.form.forgetPicks();
         this.clearPath();
       }
       this.viewer!.setMesh(mesh, displayKey);
       this.viewer!.mark(this.params.centre, "centre", 0xe91e63);
       this.showMesh();
-      this.syncForm();
+      this.form.sync();
       this.hideMessage();
       this.status(`Loaded ${name}: ${mesh.triangles.toLocaleString("en-GB")} triangles in ${fmt(ms / 1000, 2)} s`);
       if (fresh) void this.store?.saveMesh(name, blob, this.loadOptions().units, this.params);
@@ -274,30 +276,9 @@ export class MftPlanner extends HTMLElement {
 
   // ---- planning -----------------------------------------------------------
 
-  private applyRequest(r: PlanRequest): void {
-    for (const [k, v] of Object.entries(r)) {
-      if (k === "kind") this.params.kind = v as PathKind;
-      else if (k === "edge") this.params.edge = v as number;
-      else if (k === "edgeB" || k === "edge_b") this.params.edgeB = v as number;
-      else if (k === "centre") {
-        const c = v as [number, number, number] | { point?: [number, number, number]; hole?: number };
-        if (Array.isArray(c)) [this.params.centre, this.params.centreHole] = [c, null];
-        else if (c.hole !== undefined) this.params.centreHole = c.hole;
-        else if (c.point) [this.params.centre, this.params.centreHole] = [c.point, null];
-      } else if (k === "edge_a") this.params.edge = v as number;
-      else {
-        const f = FIELDS.find((f) => f.key === k || f.wire === k);
-        if (!f) throw new Error(`plan: unknown parameter "${k}"`);
-        this.params.values[f.key] = v === null ? null : Number(v);
-      }
-    }
-    this.syncForm();
-  }
-
   private async runPlan(): Promise<string | null> {
     if (!this.mesh) return this.failNull("plan", "no mesh loaded: open a mesh first");
-    const problems = checkRequest(this.params, this.mesh.edges.length);
-    this.$(".errors").innerHTML = problems.map((p) => `<li>${esc(p)}</li>`).join("");
+    const problems = this.form.check(this.mesh.edges.length);
     if (problems.length) return this.failNull("plan", problems.join("; "), false);
     const kind = this.params.kind;
     this.setBusy(true, `Planning ${kind}…`);
@@ -355,8 +336,8 @@ export class MftPlanner extends HTMLElement {
   private setPath(json: string | null, info: PathInfo | null): void {
     this.pathInfo = info;
     this.parsedPath = null;
-    this.robot = null;
-    this.robotError = null;
+    this.results.robot = null;
+    this.results.robotError = null;
     this.pathJson = json;
     this.showResult();
     this.bridgePanel?.planChanged();
@@ -393,21 +374,17 @@ export class MftPlanner extends HTMLElement {
     return krlRequest(this.params, baseName(this.name));
   }
 
-  private robot: KrlSummary | null = null;
-  private robotError: string | null = null;
-  private robotTimer = 0;
-
   /** Links, times and solves the plan for the robot (in the worker): cycle time and robot warnings. */
   private async updateRobot(): Promise<void> {
     const json = this.pathJson;
-    this.robot = null;
-    this.robotError = null;
+    this.results.robot = null;
+    this.results.robotError = null;
     if (!json) return;
     try {
       const k = await this.client!.krlSummary(json, this.krlParams());
-      if (this.pathJson === json) this.robot = k;
+      if (this.pathJson === json) this.results.robot = k;
     } catch (e) {
-      if (this.pathJson === json) this.robotError = e instanceof Error ? e.message : String(e);
+      if (this.pathJson === json) this.results.robotError = e instanceof Error ? e.message : String(e);
     }
     this.showResult();
   }
@@ -425,7 +402,7 @@ export class MftPlanner extends HTMLElement {
       )
         this.params.edgeB = h.edge;
       else this.params.edge = h.edge;
-      this.syncForm();
+      this.form.sync();
       this.status(`Reference edge #${this.params.edge}${this.params.edgeB ? `, edge B #${this.params.edgeB}` : ""}`);
       return;
     }
@@ -440,7 +417,7 @@ export class MftPlanner extends HTMLElement {
       this.params.centre = p;
       this.params.centreHole = null;
       this.viewer!.mark(p, "centre", 0xe91e63);
-      this.syncForm();
+      this.form.sync();
     } else {
       this.pickPoint = p;
       this.viewer!.mark(p, "read", 0x222222);
@@ -450,82 +427,10 @@ export class MftPlanner extends HTMLElement {
   // ---- DOM ----------------------------------------------------------------
 
   private $<T extends Element = HTMLElement>(sel: string): T {
-    const el = this.root.querySelector<T>(sel);
-    if (!el) throw new Error(`mft-planner: missing ${sel}`);
-    return el;
+    return find<T>(this.root, sel);
   }
 
-  private render(): void {
-    const row = (f: (typeof FIELDS)[number]) =>
-      html`<div class="row" data-kinds="${f.kinds.join(" ")}">
-        <label for="f-${f.key}" title="${esc(f.help)}">${esc(f.label)}</label>
-        <span class="field"><input id="f-${f.key}" name="${f.key}" inputmode="decimal" autocomplete="off"
-          aria-describedby="unit-${f.key}" title="${esc(f.help)}"><span class="unit" id="unit-${f.key}">${f.unit}</span></span></div>`;
-    const fields = FIELDS.filter((f) => f.group === "plan")
-      .map(row)
-      .join("");
-    const motion = FIELDS.filter((f) => f.group === "motion")
-      .map(row)
-      .join("");
-    this.root.innerHTML = html`<style>${CSS}</style>
-<div class="app">
-  <header>
-    <h1>MFT planner</h1>
-    <label class="button" title="Open an STL, PLY or OBJ file">Open mesh…
-      <input type="file" class="open" accept=".stl,.ply,.obj,model/stl,application/sla" aria-label="Open mesh file"></label>
-    <span class="file" aria-live="polite"></span>
-    <span class="spacer"></span>
-    <span class="stage-top hint" role="status" aria-live="polite"></span>
-  </header>
-  <main class="view" aria-label="3D view: drag to rotate, right-drag to pan, wheel to zoom; click an edge or the surface">
-    <div class="labels"></div>
-    <div class="empty">Drop an STL, PLY or OBJ file here, or use “Open mesh…”.</div>
-    <div class="modes" role="toolbar" aria-label="Click picks">
-      <button data-mode="edge" aria-pressed="true" title="Click an edge to make it the reference">Pick edge</button>
-      <button data-mode="centre" aria-pressed="false" title="Click the surface to place the spiral centre">Place centre</button>
-      <button data-mode="read" aria-pressed="false" title="Click the surface to read a point">Read point</button>
-    </div>
-    <div class="readout" aria-live="polite"></div>
-    <div class="drop">Drop the mesh to open it</div>
-    <div class="message" role="alert" hidden><span class="text"></span><button class="close" aria-label="Dismiss">✕</button></div>
-  </main>
-  <aside class="panel">
-    <section class="part-info"><h2>Part</h2><dl class="part-stats"></dl>
-      <div class="row"><label for="units">File units</label><select id="units">
-        <option value="mm">millimetres</option><option value="m">metres</option><option value="in">inches</option></select></div>
-      <div class="hint" style="margin-top:6px">Edges (click one, or click it in the view):</div>
-      <div class="edges" role="group" aria-label="Reference edge"></div>
-      <div class="caps"></div>
-    </section>
-    <section><h2>Plan</h2>
-      <div class="row"><label for="kind">Path kind</label>
-        <select id="kind"><option value="raster">Raster</option><option value="curve">Curve</option>
-        <option value="point">Point (two distances)</option><option value="spiral">Spiral</option></select></div>
-      <div class="row" data-kinds="raster curve point"><label for="edge">Reference edge</label><select id="edge"></select></div>
-      <div class="row" data-kinds="point"><label for="edgeB">Edge B</label><select id="edgeB"></select></div>
-      <div class="row" data-kinds="spiral"><label for="centreOf">Spiral centre</label><select id="centreOf"></select></div>
-      <div class="row" data-kinds="spiral"><label for="cx">Centre x, y, z</label>
-        <span class="field"><input id="cx" aria-label="Centre x"><input id="cy" aria-label="Centre y"><input id="cz" aria-label="Centre z"></span></div>
-      ${fields}
-      <h2 style="margin-top:10px">Motion and robot</h2>
-      ${motion}
-      <ul class="errors" aria-live="polite"></ul>
-      <div class="actions"><button class="primary plan">Plan</button><button class="cancel" disabled>Cancel</button></div>
-      <progress hidden max="1"></progress><div class="stage" aria-live="polite"></div>
-    </section>
-    <section class="toggles"><h2>Show</h2>
-      <label><input type="checkbox" class="show-normals"> Normals</label>
-      <label><input type="checkbox" class="show-frames"> Tool frames (T red, V green, N blue)</label>
-    </section>
-    <section><h2>Result</h2><dl class="result"><dt>No plan yet</dt><dd></dd></dl>
-      <ul class="warnings" aria-label="Warnings"></ul></section>
-    <section><h2>Export</h2><div class="actions">
-      <button class="export-krl" disabled>KRL .src/.dat</button><button class="export-json" disabled>Path JSON</button>
-      <button class="export-csv" disabled>CSV</button></div></section>
-  </aside>
-</div>`;
-  }
-
+  /** Listens to the header, the view and the buttons that run (after the markup is made). */
   private bind(): void {
     const input = this.$<HTMLInputElement>("input.open");
     input.addEventListener("change", () => {
@@ -554,83 +459,11 @@ export class MftPlanner extends HTMLElement {
     this.$<HTMLSelectElement>("#units").addEventListener("change", () => {
       if (this.blob) void this.openBlob(this.blob, this.name, true);
     });
-    this.$<HTMLSelectElement>("#kind").addEventListener("change", (e) => {
-      this.params.kind = (e.target as HTMLSelectElement).value as PathKind;
-      if (this.params.kind === "spiral") this.setMode("centre");
-      else this.setMode("edge");
-      this.syncForm();
-    });
-    for (const id of ["edge", "edgeB"] as const)
-      this.$<HTMLSelectElement>(`#${id}`).addEventListener("change", (e) => {
-        const v = (e.target as HTMLSelectElement).value;
-        this.params[id] = v === "" ? null : Number(v);
-        this.syncForm();
-      });
-    this.$<HTMLSelectElement>("#centreOf").addEventListener("change", (e) => {
-      const v = (e.target as HTMLSelectElement).value;
-      this.params.centreHole = v === "point" ? null : Number(v);
-      this.syncForm();
-    });
-    ["cx", "cy", "cz"].forEach((id, i) =>
-      this.$<HTMLInputElement>(`#${id}`).addEventListener("change", (e) => {
-        const v = Number((e.target as HTMLInputElement).value);
-        const c = this.params.centre ?? [0, 0, 0];
-        if (Number.isFinite(v)) c[i] = v;
-        this.params.centre = c;
-        this.viewer?.mark(c, "centre", 0xe91e63);
-      }),
-    );
-    for (const f of FIELDS) {
-      const el = this.$<HTMLInputElement>(`#f-${f.key}`);
-      el.addEventListener("input", () => {
-        const err = checkField(f, el.value);
-        el.setAttribute("aria-invalid", String(err !== null));
-        el.title = err ?? f.help;
-        if (!err) {
-          this.params.values[f.key] = el.value.trim() === "" ? null : Number(el.value);
-          void this.store?.saveState({ params: this.params });
-          if (f.group === "motion" && this.pathJson) {
-            clearTimeout(this.robotTimer);
-            this.robotTimer = window.setTimeout(() => void this.updateRobot(), 400);
-          }
-        }
-      });
-      el.addEventListener("keydown", (e) => {
-        if (e.key === "Enter") void this.runPlan();
-      });
-    }
     this.$(".plan").addEventListener("click", () => void this.runPlan());
     this.$(".cancel").addEventListener("click", () => this.cancel());
     this.$(".message .close").addEventListener("click", () => this.hideMessage());
     for (const c of [".show-normals", ".show-frames"])
       this.$(c).addEventListener("change", () => this.viewer?.restyle(this.showFlags()));
-    this.$(".export-json").addEventListener("click", () => {
-      if (this.pathJson) download(this.root, `${baseName(this.name)}.path.json`, this.pathJson, "application/json");
-    });
-    this.$(".export-csv").addEventListener("click", () => void this.downloadCsv());
-    this.$(".export-krl").addEventListener("click", () => void this.downloadKrl());
-  }
-
-  /** The robot program's timed poses as CSV, or the path points before there is one. */
-  private async downloadCsv(): Promise<void> {
-    try {
-      if (this.robot) {
-        const k = await this.exportKrl();
-        download(this.root, `${k.name}.csv`, k.csv, "text/csv");
-      } else if (this.path) download(this.root, `${baseName(this.name)}.points.csv`, toCsv(this.path), "text/csv");
-    } catch (e) {
-      this.fail("export", e);
-    }
-  }
-
-  /** Every module of the KRL program (.src and .dat). */
-  private async downloadKrl(): Promise<void> {
-    try {
-      const k = await this.exportKrl();
-      for (const f of k.files) download(this.root, f.name, f.text);
-    } catch (e) {
-      this.fail("export", e);
-    }
   }
 
   private setMode(m: Mode): void {
@@ -647,129 +480,17 @@ export class MftPlanner extends HTMLElement {
     };
   }
 
-  /** Puts `this.params` into the form and the view. */
-  private syncForm(): void {
-    const p = this.params;
-    this.$<HTMLSelectElement>("#kind").value = p.kind;
-    const edges = this.mesh?.edges ?? [];
-    const opts = (sel: number | null) =>
-      `<option value="">—</option>` +
-      edges
-        .map(
-          (e) => `<option value="${e.id}"${e.id === sel ? " selected" : ""}>#${e.id} (${fmt(e.length, 0)} mm)</option>`,
-        )
-        .join("");
-    this.$("#edge").innerHTML = opts(p.edge);
-    this.$("#edgeB").innerHTML = opts(p.edgeB);
-    const holes = (this.mesh?.loops ?? []).filter((l) => l.kind === "hole").length;
-    this.$("#centreOf").innerHTML =
-      `<option value="point">Picked point</option>` +
-      Array.from(
-        { length: holes },
-        (_, i) =>
-          `<option value="${i + 1}"${p.centreHole === i + 1 ? " selected" : ""}>Hole #${i + 1} barycentre</option>`,
-      ).join("");
-    this.root
-      .querySelectorAll<HTMLInputElement>("#cx, #cy, #cz")
-      .forEach((el) => (el.disabled = p.centreHole !== null));
-    ["cx", "cy", "cz"].forEach(
-      (id, i) => (this.$<HTMLInputElement>(`#${id}`).value = p.centre ? fmt(p.centre[i]!, 1).replace(/,/g, "") : ""),
-    );
-    for (const f of FIELDS) {
-      const el = this.$<HTMLInputElement>(`#f-${f.key}`);
-      if (this.root.activeElement !== el) {
-        const v = f.key in p.values ? p.values[f.key] : f.value;
-        el.value = v === null || v === undefined ? "" : String(v);
-      }
-    }
-    this.root
-      .querySelectorAll<HTMLElement>("[data-kinds]")
-      .forEach((r) => (r.hidden = !(r.dataset.kinds ?? "").split(" ").includes(p.kind)));
-    this.root
-      .querySelectorAll<HTMLButtonElement>(".edges button")
-      .forEach((b) =>
-        b.setAttribute("aria-pressed", String(Number(b.dataset.edge) === p.edge || Number(b.dataset.edge) === p.edgeB)),
-      );
-    this.viewer?.highlight(p.edge, p.kind === "point" ? p.edgeB : null);
-    void this.store?.saveState({ params: p });
-  }
-
   private showMesh(): void {
     const m = this.mesh!;
     this.$(".empty").hidden = true;
     this.$(".file").textContent = `${m.name} · ${m.triangles.toLocaleString("en-GB")} triangles`;
-    const holes = m.loops.filter((l) => l.kind === "hole").length;
-    const [lo, hi] = m.bbox;
-    const drawn =
-      m.displayTriangles < m.triangles
-        ? `<dt>Drawn</dt><dd title="The view shows a simplified copy; picking and planning use every triangle">${m.displayTriangles.toLocaleString("en-GB")} (simplified)</dd>`
-        : "";
-    this.$(".part-stats").innerHTML = html`<dt>Triangles</dt><dd>${m.triangles.toLocaleString("en-GB")}</dd>${drawn}
-      <dt>Area</dt><dd>${fmt(m.area / 1e6, 3)} m²</dd><dt>Size</dt><dd>${[0, 1, 2].map((i) => fmt(hi[i]! - lo[i]!, 0)).join(" × ")} mm</dd>
-      <dt>Edges · holes</dt><dd>${m.edges.length} · ${holes}</dd>`;
-    const edges = this.$(".edges");
-    edges.innerHTML = m.edges
-      .map((e) => `<button data-edge="${e.id}" aria-pressed="false">#${e.id} · ${fmt(e.length, 0)} mm</button>`)
-      .join("");
-    edges.querySelectorAll<HTMLButtonElement>("button").forEach((b) =>
-      b.addEventListener("click", () => {
-        this.params.edge = Number(b.dataset.edge);
-        this.syncForm();
-      }),
-    );
+    this.results.showPart(m);
+    this.form.showEdges(m);
     this.showResult();
   }
 
-  private showCaps(): void {
-    if (!this.caps) return;
-    const missing = Object.entries(this.caps)
-      .filter(([, v]) => !v)
-      .map(([k]) => k);
-    this.$(".caps").textContent = missing.length ? `Not in this build yet: ${missing.join(", ")}` : "";
-  }
-
   private showResult(): void {
-    const dl = this.$(".result");
-    const path = this.pathInfo;
-    ["export-krl", "export-json", "export-csv"].forEach(
-      (c) => (this.$<HTMLButtonElement>(`.${c}`).disabled = !path || this.busy),
-    );
-    if (!path) dl.innerHTML = "<dt>No plan yet</dt><dd></dd>";
-    else {
-      const s = path.stats;
-      dl.innerHTML = html`<dt>Kind</dt><dd>${path.kind}</dd><dt>Passes</dt><dd>${s.passes}</dd><dt>Segments</dt><dd>${s.segments}</dd>
-        <dt>Points</dt><dd>${s.points.toLocaleString("en-GB")}</dd><dt>Length</dt><dd>${fmt(s.length / 1000, 3)} m</dd>
-        <dt>Cycle time</dt><dd>${this.robot ? fmt(this.robot.cycleTime, 1) + " s" : s.cycleTime !== null ? fmt(s.cycleTime, 1) + " s" : this.robotError ? "— (no robot program)" : "…"}</dd>
-        ${this.robot ? `<dt>Robot poses · S</dt><dd>${this.robot.poses.toLocaleString("en-GB")} · 'B${this.robot.status.toString(2).padStart(3, "0")}'</dd>` : ""}`;
-    }
-    const items: { text: string; kind: "warning" | "repair"; at?: [number, number, number] }[] = [];
-    for (const w of this.mesh?.warnings ?? []) items.push({ text: w, kind: "warning" });
-    for (const w of path?.warnings ?? []) items.push({ ...w, kind: "warning" });
-    if (this.robotError) items.push({ text: `Robot program: ${this.robotError}`, kind: "warning" });
-    for (const w of this.robot?.warnings ?? []) items.push(this.robotWarning(w));
-    for (const r of this.mesh?.repairs ?? []) items.push({ text: r, kind: "repair" });
-    const ul = this.$(".warnings");
-    ul.innerHTML = items
-      .map(
-        (w, i) =>
-          `<li class="${w.kind}"><button data-i="${i}">${w.kind === "repair" ? "Repaired: " : "⚠ "}${esc(w.text)}</button></li>`,
-      )
-      .join("");
-    ul.querySelectorAll<HTMLButtonElement>("button").forEach((b) =>
-      b.addEventListener("click", () => {
-        const w = items[Number(b.dataset.i)];
-        if (w?.at) {
-          this.viewer?.focus(w.at);
-          this.viewer?.mark(w.at, "warning", 0xff9800);
-        }
-        this.status(w?.text ?? "");
-      }),
-    );
-  }
-
-  /** A robot warning (poses are in the robot base frame, so it has no place on the part). */
-  private robotWarning(w: string): { text: string; kind: "warning" } {
-    return { text: w, kind: "warning" };
+    this.results.show(this.mesh, this.pathInfo, this.busy);
   }
 
   private setBusy(b: boolean, text?: string): void {
@@ -782,9 +503,7 @@ export class MftPlanner extends HTMLElement {
   }
 
   private showResultButtons(): void {
-    ["export-krl", "export-json", "export-csv"].forEach(
-      (c) => (this.$<HTMLButtonElement>(`.${c}`).disabled = !this.pathJson || this.busy),
-    );
+    this.results.enableExports(this.pathJson !== null && !this.busy);
     this.bridgePanel?.planChanged();
   }
 

@@ -1,0 +1,193 @@
+// The parameters panel: the Part section's edge buttons and the Plan section
+// (path kind, edges, spiral centre, the planner's and the motion fields),
+// kept in step with the parameters they edit.
+import { FIELDS, checkField, checkRequest, defaults, type UiParams } from "./params";
+import type { MeshSummary, PathKind } from "./protocol";
+import { esc, find, fmt } from "./template";
+import type { View } from "./view";
+
+/** What `plan()` accepts: the kind, the picks and any field (step, standoff, ...). */
+export type PlanRequest = Partial<{
+  kind: PathKind;
+  edge: number;
+  edgeB: number;
+  centre: [number, number, number] | { point: [number, number, number] } | { hole: number };
+}> &
+  Record<string, unknown>;
+
+/** What the panel asks of the element. */
+export interface ParamsHost {
+  /** The loaded part: its edges and holes fill the lists. */
+  mesh(): MeshSummary | null;
+  /** The view: it highlights the chosen edges and marks the centre. */
+  view(): View | null;
+  /** The parameters changed (the session keeps them). */
+  changed(p: UiParams): void;
+  /** A motion field changed: the robot program is worked out again. */
+  motionChanged(): void;
+  /** The path kind changed (the view's click picks follow it). */
+  kindChanged(kind: PathKind): void;
+  /** Enter in a field: plan. */
+  plan(): void;
+}
+
+export class ParamsPanel {
+  params: UiParams = defaults();
+
+  constructor(
+    private readonly root: ShadowRoot,
+    private readonly host: ParamsHost,
+  ) {}
+
+  private $<T extends Element = HTMLElement>(sel: string): T {
+    return find<T>(this.root, sel);
+  }
+
+  /** Listens to the Plan section's controls (after the markup is made). */
+  bind(): void {
+    this.$<HTMLSelectElement>("#kind").addEventListener("change", (e) => {
+      this.params.kind = (e.target as HTMLSelectElement).value as PathKind;
+      this.host.kindChanged(this.params.kind);
+      this.sync();
+    });
+    for (const id of ["edge", "edgeB"] as const)
+      this.$<HTMLSelectElement>(`#${id}`).addEventListener("change", (e) => {
+        const v = (e.target as HTMLSelectElement).value;
+        this.params[id] = v === "" ? null : Number(v);
+        this.sync();
+      });
+    this.$<HTMLSelectElement>("#centreOf").addEventListener("change", (e) => {
+      const v = (e.target as HTMLSelectElement).value;
+      this.params.centreHole = v === "point" ? null : Number(v);
+      this.sync();
+    });
+    ["cx", "cy", "cz"].forEach((id, i) =>
+      this.$<HTMLInputElement>(`#${id}`).addEventListener("change", (e) => {
+        const v = Number((e.target as HTMLInputElement).value);
+        const c = this.params.centre ?? [0, 0, 0];
+        if (Number.isFinite(v)) c[i] = v;
+        this.params.centre = c;
+        this.host.view()?.mark(c, "centre", 0xe91e63);
+      }),
+    );
+    for (const f of FIELDS) {
+      const el = this.$<HTMLInputElement>(`#f-${f.key}`);
+      el.addEventListener("input", () => {
+        const err = checkField(f, el.value);
+        el.setAttribute("aria-invalid", String(err !== null));
+        el.title = err ?? f.help;
+        if (!err) {
+          this.params.values[f.key] = el.value.trim() === "" ? null : Number(el.value);
+          this.host.changed(this.params);
+          if (f.group === "motion") this.host.motionChanged();
+        }
+      });
+      el.addEventListener("keydown", (e) => {
+        if (e.key === "Enter") this.host.plan();
+      });
+    }
+  }
+
+  /** Parameters kept from an earlier session, over today's defaults. */
+  restore(saved: UiParams): void {
+    this.params = { ...defaults(), ...saved, values: { ...defaults().values, ...saved.values } };
+  }
+
+  /** Forgets the picks (edges, centre): they belong to the part before. */
+  forgetPicks(): void {
+    this.params.edge = null;
+    this.params.edgeB = null;
+    this.params.centre = null;
+    this.params.centreHole = null;
+  }
+
+  /** Overrides the parameters by a request of `plan()`. */
+  apply(r: PlanRequest): void {
+    for (const [k, v] of Object.entries(r)) {
+      if (k === "kind") this.params.kind = v as PathKind;
+      else if (k === "edge") this.params.edge = v as number;
+      else if (k === "edgeB" || k === "edge_b") this.params.edgeB = v as number;
+      else if (k === "centre") {
+        const c = v as [number, number, number] | { point?: [number, number, number]; hole?: number };
+        if (Array.isArray(c)) [this.params.centre, this.params.centreHole] = [c, null];
+        else if (c.hole !== undefined) this.params.centreHole = c.hole;
+        else if (c.point) [this.params.centre, this.params.centreHole] = [c.point, null];
+      } else if (k === "edge_a") this.params.edge = v as number;
+      else {
+        const f = FIELDS.find((f) => f.key === k || f.wire === k);
+        if (!f) throw new Error(`plan: unknown parameter "${k}"`);
+        this.params.values[f.key] = v === null ? null : Number(v);
+      }
+    }
+    this.sync();
+  }
+
+  /** What stops planning on a part with `edges` edges, also listed under the fields. */
+  check(edges: number): string[] {
+    const problems = checkRequest(this.params, edges);
+    this.$(".errors").innerHTML = problems.map((p) => `<li>${esc(p)}</li>`).join("");
+    return problems;
+  }
+
+  /** The part's edges as buttons in the Part section. */
+  showEdges(m: MeshSummary): void {
+    const edges = this.$(".edges");
+    edges.innerHTML = m.edges
+      .map((e) => `<button data-edge="${e.id}" aria-pressed="false">#${e.id} · ${fmt(e.length, 0)} mm</button>`)
+      .join("");
+    edges.querySelectorAll<HTMLButtonElement>("button").forEach((b) =>
+      b.addEventListener("click", () => {
+        this.params.edge = Number(b.dataset.edge);
+        this.sync();
+      }),
+    );
+  }
+
+  /** Puts the parameters into the form and the view. */
+  sync(): void {
+    const p = this.params;
+    const mesh = this.host.mesh();
+    this.$<HTMLSelectElement>("#kind").value = p.kind;
+    const edges = mesh?.edges ?? [];
+    const opts = (sel: number | null) =>
+      `<option value="">—</option>` +
+      edges
+        .map(
+          (e) => `<option value="${e.id}"${e.id === sel ? " selected" : ""}>#${e.id} (${fmt(e.length, 0)} mm)</option>`,
+        )
+        .join("");
+    this.$("#edge").innerHTML = opts(p.edge);
+    this.$("#edgeB").innerHTML = opts(p.edgeB);
+    const holes = (mesh?.loops ?? []).filter((l) => l.kind === "hole").length;
+    this.$("#centreOf").innerHTML =
+      `<option value="point">Picked point</option>` +
+      Array.from(
+        { length: holes },
+        (_, i) =>
+          `<option value="${i + 1}"${p.centreHole === i + 1 ? " selected" : ""}>Hole #${i + 1} barycentre</option>`,
+      ).join("");
+    this.root
+      .querySelectorAll<HTMLInputElement>("#cx, #cy, #cz")
+      .forEach((el) => (el.disabled = p.centreHole !== null));
+    ["cx", "cy", "cz"].forEach(
+      (id, i) => (this.$<HTMLInputElement>(`#${id}`).value = p.centre ? fmt(p.centre[i]!, 1).replace(/,/g, "") : ""),
+    );
+    for (const f of FIELDS) {
+      const el = this.$<HTMLInputElement>(`#f-${f.key}`);
+      if (this.root.activeElement !== el) {
+        const v = f.key in p.values ? p.values[f.key] : f.value;
+        el.value = v === null || v === undefined ? "" : String(v);
+      }
+    }
+    this.root
+      .querySelectorAll<HTMLElement>("[data-kinds]")
+      .forEach((r) => (r.hidden = !(r.dataset.kinds ?? "").split(" ").includes(p.kind)));
+    this.root
+      .querySelectorAll<HTMLButtonElement>(".edges button")
+      .forEach((b) =>
+        b.setAttribute("aria-pressed", String(Number(b.dataset.edge) === p.edge || Number(b.dataset.edge) === p.edgeB)),
+      );
+    this.host.view()?.highlight(p.edge, p.kind === "point" ? p.edgeB : null);
+    this.host.changed(p);
+  }
+}

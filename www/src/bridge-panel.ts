@@ -1,6 +1,8 @@
-// The bridge panel (headed "Robot"): the page's side of the mft-bridge WebSocket protocol
-// (bridge/PROTOCOL.md, version 1). Sends the timed toolpath, drives start /
-// pause / resume / stop, and shows the bridge's telemetry, throttled.
+// The bridge panel (headed "Robot"): the page's side of the mft-bridge
+// WebSocket protocol (bridge/PROTOCOL.md, version 1). Sends the timed
+// toolpath, drives start / pause / resume / stop, and shows the bridge's
+// telemetry, throttled.
+import { find } from "./template";
 
 /** One pose of the timed toolpath (mm, degrees KUKA A, B, C, seconds). */
 export interface ToolPose {
@@ -176,9 +178,7 @@ export class BridgePanel {
   }
 
   private q<T extends HTMLElement = HTMLElement>(sel: string): T {
-    const el = this.root.querySelector<T>(sel);
-    if (!el) throw new Error(`robot panel: missing ${sel}`);
-    return el;
+    return find<T>(this.root, sel);
   }
 
   private connect(): void {

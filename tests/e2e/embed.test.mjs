@@ -1,5 +1,6 @@
 // The library bundle in a host page: mount(), loadMesh(), plan(),
-// exportKrl() and the events, with no CSS or globals leaking into the host.
+// exportKrl() and the events, with no CSS or globals leaking into the host;
+// attributes the host sets on the live element take effect.
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { readFile } from "node:fs/promises";
@@ -95,4 +96,88 @@ test("loadMesh, plan and exportKrl through the API, with events", async () => {
     errors.filter((e) => !/Failed to load resource/.test(e)),
     [],
   );
+});
+
+// Attributes a host sets on the live element (after mount) take effect as
+// they do when set before: the part above (and its plan, if the build plans)
+// is still open.
+
+/** Sets (value a string) or removes (null) an attribute of the planner and
+ *  waits until the element has acted on it. */
+function setAttribute(name, value) {
+  return page.evaluate(
+    async ([n, v]) => {
+      if (v === null) window.planner.removeAttribute(n);
+      else window.planner.setAttribute(n, v);
+      await window.planner.ready;
+    },
+    [name, value],
+  );
+}
+
+const inShadow = (sel) => page.evaluate((s) => window.planner.shadowRoot.querySelector(s)?.textContent ?? null, sel);
+
+test("display-triangles set on the live element draws the open part simplified, with its plan", async () => {
+  const before = await page.evaluate(() => ({
+    drawn: window.planner.mesh.displayTriangles,
+    json: window.planner.pathJsonText,
+  }));
+  assert.equal(before.drawn, 9211);
+  await setAttribute("display-triangles", "2000");
+  const after = await page.evaluate(() => ({
+    drawn: window.planner.mesh.displayTriangles,
+    json: window.planner.pathJsonText,
+  }));
+  assert.ok(after.drawn < 4000, `${after.drawn} triangles drawn for a cap of 2000 (the cap is approximate)`);
+  assert.match(await inShadow(".part-stats"), /\(simplified\)/);
+  assert.equal(after.json, before.json, "the plan stays");
+  if (before.json) assert.match(await inShadow(".stage-top"), /^Planned raster: \d+ passes \(redrawn\)$/);
+});
+
+test("sample set on the live element opens that mesh", async () => {
+  const name = await page.evaluate(() => {
+    const loaded = new Promise((r) => window.planner.addEventListener("mft-mesh-loaded", (e) => r(e.detail.name)));
+    window.planner.setAttribute("sample", "../samples/winglet_holes.stl");
+    return Promise.race([loaded, new Promise((r) => setTimeout(() => r("nothing loaded in 20 s"), 20000))]);
+  });
+  assert.equal(name, "winglet_holes.stl");
+  await page.evaluate(() => window.planner.ready);
+  assert.equal(await page.evaluate(() => window.planner.pathJsonText), null, "a fresh part has no plan");
+  assert.ok((await page.evaluate(() => window.planner.mesh.displayTriangles)) < 4000, "still capped");
+});
+
+test("persist set on the live element keeps the open part for the next visit", async () => {
+  const kept = () =>
+    page.evaluate(
+      () =>
+        new Promise((resolve, reject) => {
+          const req = indexedDB.open("mft-planner", 1);
+          req.onupgradeneeded = () => req.result.createObjectStore("session");
+          req.onerror = () => reject(req.error);
+          req.onsuccess = () => {
+            const db = req.result;
+            const get = db.transaction("session").objectStore("session").get("last:mesh");
+            get.onsuccess = () => {
+              db.close();
+              resolve(get.result?.name ?? null);
+            };
+            get.onerror = () => reject(get.error);
+          };
+        }),
+    );
+  assert.equal(await kept(), null, "nothing kept without persist");
+  await setAttribute("persist", "");
+  assert.equal(await kept(), "winglet_holes.stl");
+});
+
+test("bridge set on the live element shows the Robot panel; removed, the panel goes", async () => {
+  // The test server speaks no WebSocket: the panel says it could not connect.
+  const ws = server.url.replace(/^http/, "ws");
+  await setAttribute("bridge", ws);
+  await page.waitForFunction(() => window.planner.shadowRoot.querySelector(".robot .rb-lost")?.hidden === false, null, {
+    timeout: 10000,
+  });
+  assert.match(await inShadow(".rb-lost .text"), new RegExp(`^Could not connect to the bridge at ${ws}ws`));
+  await setAttribute("bridge", null);
+  assert.equal(await inShadow(".robot"), null);
 });

@@ -66,7 +66,8 @@ export class MftPlanner extends HTMLElement {
   private pickPoint: [number, number, number] | null = null;
   /** The pending update of the robot program after a motion field changed. */
   private robotTimer = 0;
-  /** Resolves once the first mesh (session or sample) is in, or failed. */
+  /** Resolves once the first mesh (session or sample) is in, or failed, and
+   *  once the attributes changed since have taken effect. */
   ready: Promise<void> = Promise.resolve();
 
   private readonly form: ParamsPanel;
@@ -120,8 +121,7 @@ export class MftPlanner extends HTMLElement {
       () => new Worker(new URL("./kernel-worker.ts", import.meta.url), { type: "module" }),
       (port) => view.attachPort(port),
     );
-    const cap = Number(this.getAttribute("display-triangles"));
-    if (cap > 0) this.client.displayTriangles = cap;
+    this.capDisplay();
     this.bind();
     this.form.bind();
     this.results.bind();
@@ -139,6 +139,23 @@ export class MftPlanner extends HTMLElement {
     this.started = false;
   }
 
+  /** An observed attribute set, changed or removed on the connected element
+   *  does what it does at connection (before that, connection reads them). */
+  attributeChangedCallback(name: string, old: string | null, value: string | null): void {
+    if (!this.started || old === value) return;
+    if (name === "bridge") return this.restartBridgePanel();
+    // After the first mesh is in, and in the order they were set.
+    this.ready = this.ready.then(async () => {
+      if (!this.started) return;
+      if (name === "sample" && value) await this.openUrl(value);
+      else if (name === "persist") await this.persistChanged();
+      else if (name === "display-triangles") {
+        this.capDisplay();
+        await this.reload();
+      }
+    });
+  }
+
   private async boot(): Promise<void> {
     try {
       this.caps = await this.client!.capabilities();
@@ -147,25 +164,48 @@ export class MftPlanner extends HTMLElement {
       this.fail("start", e);
       return;
     }
-    if (this.hasAttribute("persist")) {
-      this.store = new SessionStore("last");
-      const s = await this.store.load();
-      if (s) {
-        if (s.params) this.form.restore(s.params);
-        this.form.sync();
-        if (s.units) this.$<HTMLSelectElement>("#units").value = s.units;
-        if (await this.openBlob(s.blob, s.name, false)) {
-          if (s.pathJson) {
-            await this.showPath(s.pathJson, "restored");
-            void this.updateRobot();
-          }
-          this.status(`Restored the last session: ${s.name}`);
-        }
-        return;
-      }
-    }
+    if (this.hasAttribute("persist") && (await this.restoreSession())) return;
     const sample = this.getAttribute("sample");
     if (sample) await this.openUrl(sample);
+  }
+
+  /** Opens the last session kept in IndexedDB, and keeps the session from now on;
+   *  false when there was none. */
+  private async restoreSession(): Promise<boolean> {
+    this.store = new SessionStore("last");
+    const s = await this.store.load();
+    if (!s) return false;
+    if (s.params) this.form.restore(s.params);
+    this.form.sync();
+    if (s.units) this.$<HTMLSelectElement>("#units").value = s.units;
+    if (await this.openBlob(s.blob, s.name, false)) {
+      if (s.pathJson) await this.showPlanAgain(s.pathJson, "restored");
+      this.status(`Restored the last session: ${s.name}`);
+    }
+    return true;
+  }
+
+  /** `persist` set: the last session opens when no part is open yet, else the
+   *  open part and its plan are kept from now on. Removed: nothing more is kept. */
+  private async persistChanged(): Promise<void> {
+    if (!this.hasAttribute("persist")) {
+      this.store = null;
+      return;
+    }
+    if (this.store) return;
+    if (!this.blob) {
+      await this.restoreSession();
+      return;
+    }
+    this.store = new SessionStore("last");
+    await this.store.saveMesh(this.name, this.blob, this.loadOptions().units, this.params);
+    if (this.pathJson) await this.store.saveState({ pathJson: this.pathJson });
+  }
+
+  /** The cap on drawn triangles from the `display-triangles` attribute (none without it). */
+  private capDisplay(): void {
+    const cap = Number(this.getAttribute("display-triangles"));
+    this.client!.displayTriangles = cap > 0 ? cap : undefined;
   }
 
   // ---- public API -------------------------------------------------------
@@ -258,6 +298,13 @@ export class MftPlanner extends HTMLElement {
     }
   }
 
+  /** Loads the open part again from its file (the parameters stay) and draws its plan again. */
+  private async reload(): Promise<void> {
+    const json = this.pathJson;
+    if (this.blob && (await this.openBlob(this.blob, this.name, false)) && json)
+      await this.showPlanAgain(json, "redrawn");
+  }
+
   private loadOptions(): LoadOptions {
     return { units: this.$<HTMLSelectElement>("#units").value as LoadOptions["units"] };
   }
@@ -326,6 +373,12 @@ export class MftPlanner extends HTMLElement {
     }
   }
 
+  /** Shows a plan made before (restored, or on the part loaded again) and works out its robot program. */
+  private async showPlanAgain(json: string, how: string): Promise<void> {
+    await this.showPath(json, how);
+    void this.updateRobot();
+  }
+
   /** Forgets the path (and clears it from the view). */
   private clearPath(): void {
     ++this.pathShown;
@@ -360,6 +413,14 @@ export class MftPlanner extends HTMLElement {
       () => this.timedToolpath(),
       () => this.pathJson !== null && !this.busy,
     );
+  }
+
+  /** The Robot panel again, for the `bridge` attribute as it is now. */
+  private restartBridgePanel(): void {
+    this.bridgePanel?.dispose();
+    this.bridgePanel = null;
+    this.root.querySelector(".robot")?.remove();
+    this.startBridgePanel();
   }
 
   /** The current plan linked and timed for the robot (as for KRL export): the poses the bridge streams. */

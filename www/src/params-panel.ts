@@ -3,7 +3,7 @@
 // kept in step with the parameters they edit.
 import { FIELDS, checkField, checkRequest, defaults, type UiParams } from "./params";
 import type { MeshSummary, PathKind } from "./protocol";
-import { esc, find, fmt } from "./template";
+import { esc, fmt, Panel } from "./template";
 import type { View } from "./view";
 
 /** What `plan()` accepts: the kind, the picks and any field (step, standoff, ...). */
@@ -31,17 +31,8 @@ export interface ParamsHost {
   plan(): void;
 }
 
-export class ParamsPanel {
+export class ParamsPanel extends Panel<ParamsHost> {
   params: UiParams = defaults();
-
-  constructor(
-    private readonly root: ShadowRoot,
-    private readonly host: ParamsHost,
-  ) {}
-
-  private $<T extends Element = HTMLElement>(sel: string): T {
-    return find<T>(this.root, sel);
-  }
 
   /** Listens to the Plan section's controls (after the markup is made). */
   bind(): void {

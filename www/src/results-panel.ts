@@ -3,7 +3,7 @@
 // and repair (Result), and the Export buttons.
 import { baseName, download, toCsv } from "./exports";
 import type { Capabilities, Krl, KrlSummary, MeshSummary, PathInfo, PathJson } from "./protocol";
-import { esc, find, fmt, html } from "./template";
+import { esc, fmt, html, Panel } from "./template";
 import type { View } from "./view";
 
 const EXPORTS = [".export-krl", ".export-json", ".export-csv"];
@@ -23,19 +23,10 @@ export interface ResultsHost {
   exportKrl(): Promise<Krl>;
 }
 
-export class ResultsPanel {
+export class ResultsPanel extends Panel<ResultsHost> {
   /** The current plan's robot program (cycle time, poses, warnings), or why there is none. */
   robot: KrlSummary | null = null;
   robotError: string | null = null;
-
-  constructor(
-    private readonly root: ShadowRoot,
-    private readonly host: ResultsHost,
-  ) {}
-
-  private $<T extends Element = HTMLElement>(sel: string): T {
-    return find<T>(this.root, sel);
-  }
 
   /** Listens to the Export buttons (after the markup is made). */
   bind(): void {

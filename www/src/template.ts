@@ -1,6 +1,6 @@
 // The shadow root's markup: the header, the view with its pick modes, and
-// the side panel's sections (Part, Plan, Show, Result, Export); and the
-// helpers that write markup and numbers into it.
+// the side panel's sections (Part, Plan, Show, Result, Export); the helpers
+// that write markup and numbers into it, and what every panel has (Panel).
 import { CSS } from "./styles";
 import { FIELDS, type Field } from "./params";
 
@@ -23,6 +23,18 @@ export function find<T extends Element = HTMLElement>(root: ParentNode, sel: str
   const el = root.querySelector<T>(sel);
   if (!el) throw new Error(`mft-planner: missing ${sel}`);
   return el;
+}
+
+/** A panel of the shadow root: it finds its controls in `root` and asks `host` (the element) for the rest. */
+export class Panel<Host> {
+  constructor(
+    protected readonly root: ShadowRoot,
+    protected readonly host: Host,
+  ) {}
+
+  protected $<T extends Element = HTMLElement>(sel: string): T {
+    return find<T>(this.root, sel);
+  }
 }
 
 /** The whole shadow root, before any part is loaded. */

@@ -1,7 +1,6 @@
-// The WebGL scene (three.js): the shaded part, boundary loops, numbered
-// edges, passes as lines, normals and tool frames on demand, and picking.
-// It draws in the render worker on an OffscreenCanvas or on the page on a
-// plain canvas, driven by the ViewServer (view-server.ts) either way.
+// The WebGL scene (three.js): the shaded part, boundary loops, numbered edges,
+// passes as lines, normals and tool frames on demand, and picking; driven by
+// the view server (view-server.ts) in the render worker or on the page.
 import * as THREE from "three";
 import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
 import { LineSegments2 } from "three/examples/jsm/lines/LineSegments2.js";

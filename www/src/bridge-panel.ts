@@ -1,6 +1,8 @@
-// The "Robot" panel: the page's side of the mft-bridge WebSocket protocol
-// (bridge/PROTOCOL.md, version 1). Sends the timed toolpath, drives start /
-// pause / resume / stop, and shows the bridge's telemetry, throttled.
+// The bridge panel (headed "Robot"): the page's side of the mft-bridge
+// WebSocket protocol (bridge/PROTOCOL.md, version 1). Sends the timed
+// toolpath, drives start / pause / resume / stop, and shows the bridge's
+// telemetry, throttled.
+import { find } from "./template";
 
 /** One pose of the timed toolpath (mm, degrees KUKA A, B, C, seconds). */
 export interface ToolPose {
@@ -12,7 +14,10 @@ export interface ToolPose {
 }
 
 /** Where the bridge's WebSocket is, from the page address; null when the page is not served by a bridge. */
-export function bridgeUrl(loc: { hash: string; search: string; host: string; protocol: string }, attr: string | null = null): string | null {
+export function bridgeUrl(
+  loc: { hash: string; search: string; host: string; protocol: string },
+  attr: string | null = null,
+): string | null {
   const hash = new URLSearchParams(loc.hash.replace(/^#/, ""));
   const query = new URLSearchParams(loc.search);
   const token = hash.get("token") ?? query.get("token");
@@ -94,12 +99,17 @@ function num(v: number | null | undefined, digits: number): string {
   return v === null || v === undefined || !Number.isFinite(v) ? "—" : v.toFixed(digits);
 }
 
+/** A text field of a bridge message ("" when it is missing or not text). */
+function text(v: unknown): string {
+  return typeof v === "string" ? v : "";
+}
+
 function pose(v: number[] | null | undefined): string {
   if (!v || v.length < 6) return "—";
   return ["X", "Y", "Z", "A", "B", "C"].map((k, i) => `${k} ${num(v[i], 2)}`).join("  ");
 }
 
-export const ROBOT_HTML = `<section class="robot" aria-labelledby="robot-h"><h2 id="robot-h">Robot</h2>
+export const BRIDGE_PANEL_HTML = `<section class="robot" aria-labelledby="robot-h"><h2 id="robot-h">Robot</h2>
   <dl class="rb-status">
     <dt>Bridge</dt><dd class="rb-conn" role="status" aria-live="polite">connecting…</dd>
     <dt>RSI</dt><dd class="rb-rsi">—</dd>
@@ -126,8 +136,8 @@ export const ROBOT_HTML = `<section class="robot" aria-labelledby="robot-h"><h2 
   <ul class="rb-log" aria-label="Bridge log"></ul>
 </section>`;
 
-/** The panel's behaviour; its markup (ROBOT_HTML) is already in `root`. */
-export class RobotPanel {
+/** The panel's behaviour; its markup (BRIDGE_PANEL_HTML) is already in `root`. */
+export class BridgePanel {
   private ws: WebSocket | null = null;
   private conn: Conn = "connecting";
   private hello: Hello | null = null;
@@ -148,7 +158,8 @@ export class RobotPanel {
     private readonly hasPlan: () => boolean,
   ) {
     this.q(".rb-send").addEventListener("click", () => void this.send());
-    for (const t of ["approach", "start", "pause", "resume", "stop"] as const) this.q(`.rb-${t}`).addEventListener("click", () => this.request(t));
+    for (const t of ["approach", "start", "pause", "resume", "stop"] as const)
+      this.q(`.rb-${t}`).addEventListener("click", () => this.request(t));
     this.q(".rb-reconnect").addEventListener("click", () => this.connect());
     this.connect();
   }
@@ -167,9 +178,7 @@ export class RobotPanel {
   }
 
   private q<T extends HTMLElement = HTMLElement>(sel: string): T {
-    const el = this.root.querySelector<T>(sel);
-    if (!el) throw new Error(`robot panel: missing ${sel}`);
-    return el;
+    return find<T>(this.root, sel);
   }
 
   private connect(): void {
@@ -213,7 +222,8 @@ export class RobotPanel {
     } catch {
       return this.showError("the bridge sent a message that is not JSON");
     }
-    if (m.v !== 1) return this.showError(`the bridge speaks protocol version ${String(m.v)}; this page speaks version 1`);
+    if (m.v !== 1)
+      return this.showError(`the bridge speaks protocol version ${String(m.v)}; this page speaks version 1`);
     switch (m.type) {
       case "hello":
         this.hello = m as unknown as Hello;
@@ -241,23 +251,27 @@ export class RobotPanel {
     const what = this.pending.get(id) ?? (typeof m.request === "string" ? m.request : null);
     this.pending.delete(id);
     if (m.type === "error") {
-      const why = `${String(m.message ?? m.code)}${m.code ? ` (${String(m.code)})` : ""}`;
+      const code = text(m.code);
+      const why = `${text(m.message) || code}${code ? ` (${code})` : ""}`;
       this.showError(what === null ? `Bridge error: ${why}` : `${REQUEST_TEXT[what] ?? what} refused: ${why}`);
       return;
     }
     this.hideError();
     if (what === "load") {
       this.loaded = { poses: Number(m.poses), duration: Number(m.duration) };
-      this.addLog("info", `Path loaded: ${this.loaded.poses.toLocaleString("en-GB")} poses, ${num(this.loaded.duration, 1)} s`);
+      this.addLog(
+        "info",
+        `Path loaded: ${this.loaded.poses.toLocaleString("en-GB")} poses, ${num(this.loaded.duration, 1)} s`,
+      );
     }
   }
 
   private event(m: Record<string, unknown>): void {
-    const level = String(m.level ?? "info");
-    const code = String(m.code ?? "");
+    const level = text(m.level) || "info";
+    const code = text(m.code);
     // Requests and connects are noise here; a load is logged from its reply.
     if (["request", "client", "loaded"].includes(code)) return;
-    this.addLog(level, String(m.message ?? code));
+    this.addLog(level, text(m.message) || code);
   }
 
   private addLog(level: string, text: string): void {
@@ -291,7 +305,8 @@ export class RobotPanel {
 
   private request(type: string, fields: Record<string, unknown> = {}): void {
     const ws = this.ws;
-    if (!ws || ws.readyState !== WebSocket.OPEN) return this.showError(`${REQUEST_TEXT[type] ?? type}: not connected to the bridge`);
+    if (!ws || ws.readyState !== WebSocket.OPEN)
+      return this.showError(`${REQUEST_TEXT[type] ?? type}: not connected to the bridge`);
     const id = this.nextId++;
     this.pending.set(id, type);
     ws.send(JSON.stringify({ v: 1, type, id, ...fields }));
@@ -309,11 +324,24 @@ export class RobotPanel {
     const open = this.conn === "open";
     const t = this.tele;
     this.q(".rb-conn").textContent =
-      this.conn === "open" ? `connected${this.hello ? ` · ${this.hello.bridge}, ${this.hello.correction}, ${this.hello.cycle_ms} ms` : ""}` : this.conn === "connecting" ? "connecting…" : this.conn === "lost" ? "connection lost" : "not connected";
+      this.conn === "open"
+        ? `connected${this.hello ? ` · ${this.hello.bridge}, ${this.hello.correction}, ${this.hello.cycle_ms} ms` : ""}`
+        : this.conn === "connecting"
+          ? "connecting…"
+          : this.conn === "lost"
+            ? "connection lost"
+            : "not connected";
     this.q(".rb-conn").dataset.conn = this.conn;
     const rsi = t?.rsi;
-    this.q(".rb-rsi").textContent = !open || !t ? "—" : rsi?.connected ? `controller sending (${rsi.packets.toLocaleString("en-GB")} telegrams${rsi.realtime ? ", real-time" : ""})` : "no controller (waiting for RSI telegrams)";
-    const fault = t?.fault ? ` · fault: ${t.fault === "rsi_lost_during_motion" ? "controller went silent mid-path; start again" : t.fault}` : "";
+    this.q(".rb-rsi").textContent =
+      !open || !t
+        ? "—"
+        : rsi?.connected
+          ? `controller sending (${rsi.packets.toLocaleString("en-GB")} telegrams${rsi.realtime ? ", real-time" : ""})`
+          : "no controller (waiting for RSI telegrams)";
+    const fault = t?.fault
+      ? ` · fault: ${t.fault === "rsi_lost_during_motion" ? "controller went silent mid-path; start again" : t.fault}`
+      : "";
     const stop = t?.state === "stopped" && t.last_stop ? ` (${STOP_TEXT[t.last_stop] ?? t.last_stop})` : "";
     this.q(".rb-state").textContent = open && t ? `${STATE_TEXT[t.state] ?? t.state}${stop}${fault}` : "—";
     this.q(".rb-state").dataset.state = open && t ? t.state : "";
@@ -334,7 +362,8 @@ export class RobotPanel {
     const p = t?.progress ?? 0;
     const bar = this.q<HTMLProgressElement>(".rb-progress");
     bar.value = Math.min(1, Math.max(0, p));
-    this.q(".rb-pct").textContent = t && t.duration ? `${Math.round(p * 100)} % · ${num(t.path_t, 1)} / ${num(t.duration, 1)} s` : "—";
+    this.q(".rb-pct").textContent =
+      t && t.duration ? `${Math.round(p * 100)} % · ${num(t.path_t, 1)} / ${num(t.duration, 1)} s` : "—";
     this.q(".rb-ferr").textContent = t ? `${num(t.following_error_mm, 3)} mm · ${num(t.following_error_deg, 3)}°` : "—";
     this.q(".rb-late").textContent = t ? `${t.late_packets}${t.clamped ? ` · ${t.clamped} clamped cycles` : ""}` : "—";
     this.q(".rb-cmd").textContent = pose(t?.commanded);

@@ -1,6 +1,17 @@
 // The page's side of the worker: promise calls, progress, and cancel
 // (terminate the worker, start a fresh one, reload the mesh into it).
-import type { Capabilities, Krl, KrlSummary, LoadOptions, MeshBuffers, MeshSummary, PathKind, Pick, Reply, Request } from "./protocol";
+import type {
+  Capabilities,
+  Krl,
+  KrlSummary,
+  LoadOptions,
+  MeshBuffers,
+  MeshSummary,
+  PathKind,
+  Pick,
+  Reply,
+  Request,
+} from "./protocol";
 
 type Pending = {
   resolve: (v: { value: unknown; ms: number }) => void;
@@ -69,7 +80,7 @@ export class KernelClient {
     const id = this.next++;
     return new Promise<{ value: unknown; ms: number }>((resolve, reject) => {
       this.pending.set(id, { resolve, reject, progress });
-      this.worker.postMessage({ ...body, id } as Request, transfer);
+      this.worker.postMessage({ ...body, id }, transfer);
     });
   }
 
@@ -123,9 +134,14 @@ export class KernelClient {
     this.start();
     if (this.mesh) {
       const { blob, name, options } = this.mesh;
-      this.meshLoaded = this.call({ op: "load", blob, name, options, displayTriangles: this.displayTriangles, display: "none" }).catch(
-        () => undefined,
-      );
+      this.meshLoaded = this.call({
+        op: "load",
+        blob,
+        name,
+        options,
+        displayTriangles: this.displayTriangles,
+        display: "none",
+      }).catch(() => undefined);
     }
   }
 

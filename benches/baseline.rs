@@ -1,4 +1,4 @@
-//! Plane-slicer baseline on the shared meshes at 29.4 mm: passes, spacing
+//! Plane-slicer baseline on the test surfaces at 29.4 mm: passes, spacing
 //! error against the step (3D distance between neighbouring passes),
 //! coverage within step/2, and timings; the MFT raster from every edge of
 //! the same meshes, measured the same way; plus the closest-point index speed.

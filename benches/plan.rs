@@ -4,8 +4,10 @@
 //! 44.8 s, 11.0 s and 75.4 s.
 
 mod common;
+#[path = "../tests/common/meshes.rs"]
+mod meshes;
 
-use common::{median_seconds, report, shared_mesh};
+use common::{median_seconds, report};
 use std::time::Instant;
 
 /// The fastest of `runs` runs: on a shared, loaded machine the least
@@ -20,11 +22,11 @@ fn min_seconds<T>(runs: usize, mut f: impl FnMut() -> T) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 use mft::mesh::boundary::LoopKind;
-use mft::mesh::{load_file, LoadOptions};
+use mft::mesh::LoadOptions;
 use mft::plan::{point, raster, spiral, Centre, PointParams, RasterParams, SpiralParams};
 
 fn main() {
-    let part = load_file(&shared_mesh("winglet_holes.stl"), &LoadOptions::default()).expect("winglet_holes.stl");
+    let part = meshes::load("winglet_holes.stl");
     let runs = 21;
     // Once per mesh, on the first plan: the smooth surface walks measure on.
     let t = median_seconds(runs, || mft::mesh::smooth::Smooth::fit(&part.mesh));

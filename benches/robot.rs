@@ -3,6 +3,8 @@
 //! on a 29.4 mm raster over the winglet's facets with the default cell.
 
 mod common;
+#[path = "../tests/common/meshes.rs"]
+mod meshes;
 
 use glam::DVec3;
 use mft::export::krl::{write_krl, KrlOptions};
@@ -16,7 +18,7 @@ use mft::robot::plan_program;
 /// Facet centroids binned into rows 29.4 mm apart (a raster stand-in),
 /// split at gaps, points ≥ 10 mm apart.
 fn winglet_raster() -> Path {
-    let bytes = std::fs::read(common::shared_mesh("winglet_holes.stl")).expect("winglet mesh");
+    let bytes = std::fs::read(meshes::mesh_path("winglet_holes.stl")).expect("winglet mesh");
     let n = u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize;
     let f = |at: usize| f32::from_le_bytes(bytes[at..at + 4].try_into().unwrap()) as f64;
     let v = |at: usize| DVec3::new(f(at), f(at + 4), f(at + 8));

@@ -8,11 +8,13 @@
 //! `--monomial` fits raw powers x^i y^j in mm (no scaling, QR), the
 //! ill-conditioned basis, to show where the paper's divergence comes from.
 
+#[path = "../tests/common/meshes.rs"]
+mod meshes;
+
 use std::time::Instant;
 
 use glam::DVec3;
 use mft::baseline::polyfit::{fit_height, term_count, HeightAxis};
-use mft::mesh::{load_file, LoadOptions};
 use nalgebra::{DMatrix, DVector};
 
 fn exact_z(x: f64, y: f64) -> f64 {
@@ -25,8 +27,7 @@ fn main() {
     let mut numbers = args.iter().filter_map(|a| a.parse::<usize>().ok());
     let max_order = numbers.next().unwrap_or(40);
     let runs = numbers.next().unwrap_or(3).max(1);
-    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes/quarter_ellipsoid.stl");
-    let part = load_file(std::path::Path::new(file), &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    let part = meshes::load("quarter_ellipsoid.stl");
     let mesh = part.mesh;
     let points = mesh.positions.clone();
     let centroids: Vec<DVec3> = (0..mesh.face_count())

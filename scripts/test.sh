@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up and runs every check and test: formatting and lints, the docs,
-# the Rust library, CLI and bridge tests, the benchmark and fuzz builds, then
+# the Rust library, CLI and bridge tests, the real scans' tests (when
+# ../shared/meshes/real is there), the benchmark and fuzz builds, then
 # (once the page exists) the page's lint, the wasm tests in headless
 # Chromium and the end-to-end page tests. This is what CI runs (.ci/run).
 set -euo pipefail
@@ -26,6 +27,16 @@ RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --locked
 
 printf '\n== Rust tests (library, CLI, bridge)\n'
 cargo test --workspace --release --locked
+
+# The real scans are not in the repository; their tests are #[ignore]d.
+real=../shared/meshes/real
+if [ -d "$real" ]; then
+  printf '\n== real scans (tests/real_scans.rs, %s)\n' "$real"
+  cargo test --workspace --release --locked --test real_scans -- --ignored
+else
+  list=$(cargo test --workspace --release --locked --test real_scans -- --ignored --list)
+  printf '\n== real scans: SKIPPED, %s not found (%s tests)\n' "$real" "$(grep -c ': test$' <<<"$list" || true)"
+fi
 
 printf '\n== benchmarks and fuzz targets build\n'
 cargo bench --workspace --no-run --locked

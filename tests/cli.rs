@@ -1,20 +1,23 @@
-//! The `mft` command line: `info` JSON on the shared meshes, the planners'
+//! The `mft` command line: `info` JSON on the test surfaces, the planners'
 //! path files and `--krl`, and one-line errors with exit status 2 on bad
 //! input, leaving no partial files.
 
+mod common;
+
+use common::meshes::mesh_path;
 use std::process::Command;
 
 fn mft(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_mft")).args(args).output().expect("mft runs")
 }
 
-fn shared(name: &str) -> String {
-    format!("{}/../shared/meshes/{name}", env!("CARGO_MANIFEST_DIR"))
+fn mesh_file(name: &str) -> String {
+    mesh_path(name).display().to_string()
 }
 
 #[test]
 fn info_json_has_the_documented_keys_and_winglet_topology() {
-    let out = mft(&["info", &shared("winglet_holes.stl"), "--json"]);
+    let out = mft(&["info", &mesh_file("winglet_holes.stl"), "--json"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(j["components"], 1);
@@ -73,10 +76,10 @@ fn bad_files_give_one_line_naming_the_file_and_status_2() {
 
 #[test]
 fn bad_options_are_refused_with_the_option_named() {
-    let out = mft(&["info", &shared("plate_holes.stl"), "--tool-side", "sideways"]);
+    let out = mft(&["info", &mesh_file("plate_holes.stl"), "--tool-side", "sideways"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--tool-side"));
-    let out = mft(&["info", &shared("plate_holes.stl"), "--weld", "-1"]);
+    let out = mft(&["info", &mesh_file("plate_holes.stl"), "--weld", "-1"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("weld"));
 }
@@ -84,12 +87,12 @@ fn bad_options_are_refused_with_the_option_named() {
 #[test]
 fn edge_near_names_the_nearest_edge() {
     // plate_holes: #1 runs along y = 0, #4 along x = 0.
-    let out = mft(&["info", &shared("plate_holes.stl"), "--json", "--edge-near", "400,-3,0"]);
+    let out = mft(&["info", &mesh_file("plate_holes.stl"), "--json", "--edge-near", "400,-3,0"]);
     let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(j["edge_near"], 1);
-    let out = mft(&["info", &shared("plate_holes.stl"), "--edge-near", "-5,250,0"]);
+    let out = mft(&["info", &mesh_file("plate_holes.stl"), "--edge-near", "-5,250,0"]);
     assert!(String::from_utf8_lossy(&out.stdout).contains("is #4"));
-    let bad = mft(&["info", &shared("plate_holes.stl"), "--edge-near", "1,2"]);
+    let bad = mft(&["info", &mesh_file("plate_holes.stl"), "--edge-near", "1,2"]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--edge-near"));
 }
@@ -98,7 +101,7 @@ fn edge_near_names_the_nearest_edge() {
 fn planners_write_path_files_and_refuse_bad_requests_without_leaving_files() {
     let dir = std::env::temp_dir().join(format!("mft-cli-plan-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let mesh = shared("winglet_holes.stl");
+    let mesh = mesh_file("winglet_holes.stl");
     let out = |name: &str| dir.join(name).to_string_lossy().into_owned();
     let good: Vec<(&str, Vec<String>)> = vec![
         ("raster", vec!["raster".into(), mesh.clone(), "--edge".into(), "1".into(), "--step".into(), "29.4".into()]),
@@ -162,7 +165,7 @@ fn krl_from_the_planner_matches_krl_from_the_path_file() {
     let dir = std::env::temp_dir().join(format!("mft-cli-krl-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let d = |name: &str| dir.join(name).to_string_lossy().into_owned();
-    let mesh = shared("plate_holes.stl");
+    let mesh = mesh_file("plate_holes.stl");
     let o = mft(&[
         "raster",
         &mesh,
@@ -195,7 +198,7 @@ fn raster_passes_carry_their_kind_and_no_fill_leaves_fills_out() {
     std::fs::create_dir_all(&dir).unwrap();
     let kinds = |extra: &[&str]| -> Vec<String> {
         let out = dir.join("p.json");
-        let mesh = shared("winglet_holes.stl");
+        let mesh = mesh_file("winglet_holes.stl");
         let mut args = vec!["raster", &mesh, "--edge", "1", "--step", "29.4", "-o", out.to_str().unwrap()];
         args.extend_from_slice(extra);
         let run = mft(&args);

@@ -1,6 +1,9 @@
-//! Importer tests on the shared meshes, the real PLY scans, round trips
-//! through every format written here, and each error case (naming the file).
+//! Importer tests on the test surfaces (tests/data), round trips through
+//! every format written here, and each error case (naming the file). The
+//! real PLY scans' are in tests/real_scans.rs.
+mod common;
 
+use common::meshes::mesh_path;
 use glam::DVec3;
 use mft::mesh::import::{read_bytes, read_bytes_as, read_file, Format, RawMesh};
 use mft::mesh::MeshError;
@@ -44,10 +47,6 @@ fn largest_allocation<T>(f: impl FnOnce() -> T) -> (T, usize) {
     (out, LARGEST.with(Cell::get))
 }
 
-fn shared(name: &str) -> PathBuf {
-    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes")).join(name)
-}
-
 /// A file in a fresh temporary folder, removed at drop.
 struct TempFile(PathBuf);
 
@@ -67,7 +66,7 @@ impl Drop for TempFile {
     }
 }
 
-// ---------------------------------------------------------------- shared meshes
+// ---------------------------------------------------------------- test surfaces
 
 #[test]
 fn shared_stl_meshes_read_with_the_documented_triangle_counts() {
@@ -79,7 +78,7 @@ fn shared_stl_meshes_read_with_the_documented_triangle_counts() {
         ("plate_holes.stl", 1911),
         ("winglet_scan.stl", 9220),
     ] {
-        let mesh = read_file(&shared(name)).unwrap_or_else(|e| panic!("{e}"));
+        let mesh = read_file(&mesh_path(name)).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(mesh.triangles.len(), triangles, "{name}");
         assert_eq!(mesh.positions.len(), 3 * triangles, "{name}: STL gives 3 fresh vertices per facet");
         assert!(mesh
@@ -93,77 +92,12 @@ fn shared_stl_meshes_read_with_the_documented_triangle_counts() {
 #[test]
 fn cylinder_patch_vertices_lie_on_its_cylinder() {
     // (400 sin θ, y, 400 cos θ), |θ| ≤ 60°, 0 ≤ y ≤ 1000: stored as f32.
-    let mesh = read_file(&shared("cylinder_patch.stl")).unwrap();
+    let mesh = read_file(&mesh_path("cylinder_patch.stl")).unwrap();
     for p in &mesh.positions {
         assert!(((p.x * p.x + p.z * p.z).sqrt() - 400.0).abs() < 1e-3, "{p}");
         assert!((-1e-3..=1000.0 + 1e-3).contains(&p.y), "{p}");
         assert!(p.x.atan2(p.z).abs() <= 60f64.to_radians() + 1e-6, "{p}");
     }
-}
-
-/// Vertex count and fan-triangle count of a binary little-endian PLY whose
-/// elements are `vertex` (fixed-size scalars) then `face` with only a
-/// `list uchar int|uint vertex_indices`, decoded here independently of the importer.
-fn ply_counts(bytes: &[u8]) -> (usize, usize) {
-    let end = bytes.windows(11).position(|w| w == b"end_header\n").unwrap();
-    let header = std::str::from_utf8(&bytes[..end]).unwrap();
-    assert!(header.contains("format binary_little_endian 1.0\n"));
-    let (mut vertices, mut faces, mut vertex_size, mut in_vertex) = (0, 0, 0, false);
-    for line in header.lines() {
-        let words: Vec<&str> = line.split_whitespace().collect();
-        match words.as_slice() {
-            ["element", "vertex", n] => (vertices, in_vertex) = (n.parse().unwrap(), true),
-            ["element", "face", n] => (faces, in_vertex) = (n.parse().unwrap(), false),
-            ["element", ..] => panic!("unexpected element: {line}"),
-            ["property", "list", "uchar", "int" | "uint", "vertex_indices"] => assert!(!in_vertex),
-            ["property", t, _] if in_vertex => {
-                vertex_size += match *t {
-                    "uchar" => 1,
-                    "float" => 4,
-                    "double" => 8,
-                    _ => panic!("{t}"),
-                }
-            }
-            _ => {}
-        }
-    }
-    let mut at = end + 11 + vertices * vertex_size;
-    let mut triangles = 0;
-    for _ in 0..faces {
-        let n = bytes[at] as usize;
-        triangles += n.saturating_sub(2);
-        at += 1 + 4 * n;
-    }
-    assert_eq!(at, bytes.len());
-    (vertices, triangles)
-}
-
-#[test]
-fn every_real_ply_reads_with_its_header_counts_and_a_size_in_metres() {
-    let dir = shared("real");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "ply"))
-        .collect();
-    files.sort();
-    assert!(files.len() >= 14, "expected the real scans in {}", dir.display());
-    for path in files {
-        let (vertices, triangles) = ply_counts(&std::fs::read(&path).unwrap());
-        let mesh = read_file(&path).unwrap_or_else(|e| panic!("{e}"));
-        let name = path.file_name().unwrap().to_string_lossy();
-        assert_eq!(mesh.positions.len(), vertices, "{name}");
-        assert_eq!(mesh.triangles.len(), triangles, "{name}");
-        let (lo, hi) = mft::mesh::bounding_box(mesh.positions.iter().copied());
-        let size = (hi - lo).max_element();
-        assert!((0.01..20.0).contains(&size), "{name}: {size} m across is not a part in metres");
-    }
-}
-
-#[test]
-fn wavy_ply_matches_its_documented_counts() {
-    let mesh = read_file(&shared("real/wavy.ply")).unwrap();
-    assert_eq!((mesh.positions.len(), mesh.triangles.len()), (757, 1347));
 }
 
 // ---------------------------------------------------------------- round trips

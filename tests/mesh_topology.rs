@@ -1,39 +1,11 @@
-//! Import, repair and topology on the shared meshes, whose shapes are known
-//! (../shared/meshes/README.md).
+//! Import, repair and topology on the test surfaces, whose shapes are known
+//! (tests/data/README.md). The real scans' are in tests/real_scans.rs.
+mod common;
 
+use common::meshes::{load, mesh_path};
+use common::{assert_consistent, holes};
 use glam::DVec3;
-use mft::mesh::boundary::LoopKind;
-use mft::mesh::{load_file, LoadOptions, Part, ToolSide, NO_HALF_EDGE};
-
-fn shared(name: &str) -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/meshes").join(name)
-}
-
-fn load(name: &str) -> Part {
-    load_file(&shared(name), &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn holes(part: &Part) -> usize {
-    part.boundary.loops.iter().filter(|l| l.kind == LoopKind::Hole).count()
-}
-
-/// Every interior edge is paired both ways, runs opposite to its twin, and
-/// every normal is unit and agrees with the winding.
-fn assert_consistent(part: &Part) {
-    let m = &part.mesh;
-    for h in 0..m.opposite.len() {
-        let o = m.opposite[h];
-        if o == NO_HALF_EDGE {
-            continue;
-        }
-        assert_eq!(m.opposite[o as usize] as usize, h);
-        let (a, b) = m.half_edge_vertices(h);
-        assert_eq!(m.half_edge_vertices(o as usize), (b, a), "twins must run opposite ways");
-    }
-    for f in 0..m.face_count() {
-        assert!((m.normals[f].length() - 1.0).abs() < 1e-12);
-    }
-}
+use mft::mesh::{load_file, LoadOptions, ToolSide};
 
 #[test]
 fn winglet_holes_has_one_outer_loop_three_holes_four_edges() {
@@ -45,7 +17,7 @@ fn winglet_holes_has_one_outer_loop_three_holes_four_edges() {
     let area_m2 = part.mesh.area() / 1e6;
     assert!((area_m2 - 1.6155).abs() < 1.6155e-3, "area {area_m2} m²");
     assert_consistent(&part);
-    // Normals toward +z (the tool side of the shared meshes).
+    // Normals toward +z (the tool side of the test surfaces).
     assert!(mft::mesh::boundary::mean_normal(&part.mesh).z > 0.5);
     // Edge lengths add up to the outer loop and edges chain corner to corner.
     let outer = &part.boundary.loops[part.boundary.outer.unwrap()];
@@ -127,7 +99,7 @@ fn known_surfaces_have_their_known_edges() {
 #[test]
 fn tool_side_turns_the_normals() {
     let down = LoadOptions { tool_side: ToolSide::Toward(-DVec3::Z), ..LoadOptions::default() };
-    let part = load_file(&shared("plate_holes.stl"), &down).unwrap();
+    let part = load_file(&mesh_path("plate_holes.stl"), &down).unwrap();
     assert!(part.mesh.normals.iter().all(|n| n.z < -0.999));
     assert!(part.repairs.iter().any(|r| r.contains("reversed")));
     // Edges still run counter-clockwise seen from the (new) tool side.
@@ -139,60 +111,9 @@ fn tool_side_turns_the_normals() {
 #[test]
 fn choosing_a_component_that_does_not_exist_is_an_error() {
     let opts = LoadOptions { component: Some(9), ..LoadOptions::default() };
-    let err = load_file(&shared("winglet_scan.stl"), &opts).unwrap_err().to_string();
+    let err = load_file(&mesh_path("winglet_scan.stl"), &opts).unwrap_err().to_string();
     assert!(err.contains("component") && err.contains("5 components"), "{err}");
     let small = LoadOptions { component: Some(2), ..LoadOptions::default() };
-    let debris = load_file(&shared("winglet_scan.stl"), &small).unwrap();
+    let debris = load_file(&mesh_path("winglet_scan.stl"), &small).unwrap();
     assert_eq!(debris.mesh.face_count(), 1);
-}
-
-fn real(name: &str) -> Part {
-    let metres = LoadOptions { units: mft::mesh::Units::M, ..LoadOptions::default() };
-    load_file(&shared("real").join(name), &metres).unwrap_or_else(|e| panic!("{e}"))
-}
-
-#[test]
-fn every_real_scan_loads_in_metres_with_a_consistent_surface() {
-    let dir = shared("real");
-    let mut names: Vec<String> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .filter(|n| n.ends_with(".ply"))
-        .collect();
-    names.sort();
-    assert!(names.len() >= 10, "{names:?}");
-    for name in names {
-        let part = real(&name);
-        assert!(part.mesh.face_count() > 0, "{name}");
-        assert!(part.mesh.area() > 0.0, "{name}");
-        assert!(part.boundary.outer.is_some(), "{name} is an open surface");
-        assert!(!part.boundary.edges.is_empty(), "{name}");
-        assert!(part.warnings.iter().all(|w| !w.contains("metres")), "{name}: no unit warning with --units m");
-        assert_consistent(&part);
-    }
-}
-
-#[test]
-fn raw_scan_reports_hundreds_of_holes() {
-    let part = real("raw_mesh.ply");
-    let h = holes(&part);
-    assert!((300..=500).contains(&h), "{h} holes");
-}
-
-#[test]
-fn multi_component_scans_report_their_components_and_non_manifold_edges() {
-    let multi = real("roscon_multi_component_mesh.ply");
-    assert!(multi.components.len() >= 2);
-    assert!(multi.repairs.iter().any(|r| r.contains("kept component 1 of")));
-    assert_eq!(multi.non_manifold_edges, 2);
-    assert!(multi.warnings.iter().any(|w| w.contains("2 non-manifold edges")));
-    let bez = real("bez_scan.ply");
-    assert_eq!(bez.components.len(), 12);
-    assert!(bez.non_manifold_edges > 0);
-}
-
-#[test]
-fn a_mesh_in_metres_loaded_as_millimetres_gets_a_warning() {
-    let part = load_file(&shared("real/snp_wok.ply"), &LoadOptions::default()).unwrap();
-    assert!(part.warnings.iter().any(|w| w.contains("probably in metres")), "{:?}", part.warnings);
 }

@@ -1,8 +1,8 @@
-//! Rasters on coarse meshes of shapes that are not among the shared ones:
+//! Rasters on coarse meshes of shapes that are not among the test surfaces:
 //! facets as wide as the step or wider, sagging up to about 1.5 mm under
 //! the surface they sample, jittered like a scan's. The spacing between
 //! passes (3D, from each point to the pass before, where a perpendicular
-//! foot exists) must hold as on the shared meshes.
+//! foot exists) must hold as on the test surfaces (tests/data).
 
 mod common;
 
@@ -72,7 +72,7 @@ fn coarse_cylinder_and_saddle_keep_the_spacing_everywhere() {
 #[test]
 fn coarse_torus_and_ellipsoid_keep_the_spacing_but_at_a_few_points() {
     // A torus patch (R 500, r 180), facets about 78 x 43 mm (sag 1.1 mm),
-    // and the shared ellipsoid's shape meshed half as finely (sag 2 mm at
+    // and the test ellipsoid's shape meshed half as finely (sag 2 mm at
     // the tips). A few isolated points are off by up to 2%: on the torus
     // where the parallel curves focus into cusps on its outer equator
     // (positive curvature, 560 mm from the edge), on the ellipsoid near

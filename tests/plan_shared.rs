@@ -1,22 +1,19 @@
-//! Planners on the shared test meshes (../shared/meshes, README there gives
-//! the exact surfaces): points on the mesh, spacing from every edge,
-//! coverage, chord deviation, exact distances on the cylinder, sphere and plate.
+//! Planners on the test surfaces (tests/data, whose README gives the exact
+//! surfaces): points on the mesh, spacing from every edge, coverage, chord
+//! deviation, exact distances on the cylinder, sphere and plate. Rasters on
+//! the real scans are in tests/real_scans.rs.
 mod common;
 
+use common::meshes::load;
 use common::*;
 use glam::DVec3;
-use mft::mesh::{load_file, LoadOptions, Part};
+use mft::mesh::Part;
 use mft::plan::curve::SegmentGrid;
 use mft::plan::raster::{raster_passes, PassKind, Raster, RasterParams};
 use mft::plan::spiral::{spiral_pass, Centre, SpiralParams};
 use mft::plan::{point, PointParams, Surface};
 
 const S: f64 = 29.4;
-
-fn load(name: &str) -> Part {
-    let path = format!("{}/../shared/meshes/{name}", env!("CARGO_MANIFEST_DIR"));
-    load_file(std::path::Path::new(&path), &LoadOptions::default()).unwrap()
-}
 
 fn raster_from(part: &Part, edge: usize) -> Raster {
     let e = &part.boundary.edges[edge - 1];
@@ -200,35 +197,6 @@ fn shared_winglet_spacing_by_the_metrics_module_and_fills_off() {
         r.passes.iter().zip(&r.kinds).filter(|(_, k)| **k == PassKind::Regular).map(|(p, _)| p.clone()).collect();
     let stats = mft::plan::metrics::spacing_errors(&regular, S);
     assert!(stats.count > 10_000 && stats.max_abs_error < 0.005 * S, "{stats:?}");
-}
-
-/// Real scans (ragged boundaries, hundreds of loops): every raster from
-/// every edge either plans with all points on the mesh or says which
-/// parameter is out of reach; none panics or hangs.
-#[test]
-fn real_scans_plan_on_the_mesh_or_name_the_parameter() {
-    for name in ["bez_scan_defect.ply", "raw_mesh.ply"] {
-        let path = format!("{}/../shared/meshes/real/{name}", env!("CARGO_MANIFEST_DIR"));
-        let opts = LoadOptions { units: mft::mesh::Units::M, ..LoadOptions::default() };
-        let part = load_file(std::path::Path::new(&path), &opts).unwrap();
-        let (lo, hi) = part.mesh.bounding_box();
-        let step = lo.distance(hi) / 30.0;
-        let mut planned = 0;
-        for e in &part.boundary.edges {
-            match raster_passes(Surface::from(&part), &e.half_edges, &RasterParams::new(e.id, step)) {
-                Ok(r) => {
-                    assert_on_mesh(&part.mesh, &r.passes);
-                    planned += 1;
-                }
-                Err(err) => assert!(err.to_string().starts_with("step:"), "{name} edge #{}: {err}", e.id),
-            }
-        }
-        assert!(
-            planned * 2 > part.boundary.edges.len(),
-            "{name}: {planned} of {} edges planned",
-            part.boundary.edges.len()
-        );
-    }
 }
 
 /// Every straight segment between consecutive points of every raster on the

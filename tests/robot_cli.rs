@@ -1,6 +1,9 @@
 //! `mft krl`: writes NAME.src / NAME.dat (/ NAME.csv) from a path file;
 //! errors are one line with exit status 2 and leave no output behind.
 
+mod common;
+
+use common::meshes::mesh_path;
 use std::path::PathBuf;
 use std::process::Command;
 
@@ -141,7 +144,8 @@ fn mesh_option_loads_the_part_for_the_link_test() {
     let d = scratch("mesh");
     std::fs::write(d.join("plate.json"), plate_path(3)).unwrap();
     std::fs::write(d.join("cell.json"), cell("KR16 L6-2", 900.0)).unwrap();
-    let mesh = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes/plate_holes.stl");
+    let mesh = mesh_path("plate_holes.stl");
+    let mesh = mesh.to_str().unwrap();
     let (code, _, err) = run(&d, &["krl", "plate.json", "-o", "out", "--cell", "cell.json", "--mesh", mesh]);
     assert_eq!(code, 0, "{err}");
     assert!(d.join("out/MFT_PATH.src").exists());
@@ -155,7 +159,8 @@ fn mesh_option_loads_the_part_for_the_link_test() {
 #[test]
 fn a_planner_refuses_bad_robot_options_before_writing_its_path_file() {
     let d = scratch("early");
-    let mesh = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes/plate_holes.stl");
+    let mesh = mesh_path("plate_holes.stl");
+    let mesh = mesh.to_str().unwrap();
     for flag in ["--smooth-normals=-1", "--speed=0", "--standoff=-5"] {
         let (code, _, err) =
             run(&d, &["raster", mesh, "--edge", "1", "--step", "29.4", "-o", "path.json", "--krl", "out", flag]);

@@ -4,8 +4,10 @@
 //! `accel`, `max_rot_speed`, `max_rot_accel`, on a sharp synthetic zig-zag
 //! and on the planner's winglet raster in the default cell.
 
+mod common;
+
+use common::meshes::load;
 use glam::{DQuat, DVec3};
-use mft::mesh::{load_file, LoadOptions};
 use mft::motion::timing::{time, TimedWaypoint};
 use mft::motion::{link::link, MotionParams};
 use mft::path::{MeshRef, Pass, Path, PathKind, PathPoint, Segment};
@@ -13,8 +15,6 @@ use mft::plan::raster::RasterParams;
 use mft::robot::cell::Cell;
 use mft::robot::config::ConfigParams;
 use mft::robot::plan_program;
-
-const WINGLET: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes/winglet_holes.stl");
 
 /// Largest |Δ(step/Δt)| / mean Δt over consecutive pose pairs, and the
 /// largest |step|/Δt, for steps `d` between poses timed `t`.
@@ -120,7 +120,7 @@ fn rotation_limits_are_checked() {
 
 #[test]
 fn winglet_raster_keeps_the_limits_in_the_cell() {
-    let part = load_file(std::path::Path::new(WINGLET), &LoadOptions::default()).unwrap();
+    let part = load("winglet_holes.stl");
     let path = mft::plan::raster(&part, &RasterParams::new(1, 29.4)).unwrap();
     let m = MotionParams { speed: 300.0, ..MotionParams::default() };
     let program = plan_program(&path, Some(&part.mesh), &Cell::default_cell(), &m, &ConfigParams::default()).unwrap();
@@ -151,7 +151,7 @@ fn winglet_raster_keeps_the_limits_in_the_cell() {
 
 #[test]
 fn smoothed_tool_axes_keep_the_tcp_over_its_point_and_shorten_the_winglet_cycle() {
-    let part = load_file(std::path::Path::new(WINGLET), &LoadOptions::default()).unwrap();
+    let part = load("winglet_holes.stl");
     let path = mft::plan::raster(&part, &RasterParams::new(1, 29.4)).unwrap();
     let facet = MotionParams { speed: 300.0, ..MotionParams::default() };
     let smooth = MotionParams { smooth_normals: 20.0, ..facet.clone() };

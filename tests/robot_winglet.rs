@@ -3,6 +3,9 @@
 //! in one configuration with no joint jump and no pose dropped, its links
 //! tested against the winglet mesh.
 
+mod common;
+
+use common::meshes::{load, mesh_path};
 use glam::DVec3;
 use mft::motion::MotionParams;
 use mft::path::{MeshRef, Pass, Path, PathKind, PathPoint, Segment};
@@ -10,11 +13,9 @@ use mft::robot::cell::Cell;
 use mft::robot::config::ConfigParams;
 use mft::robot::plan_program;
 
-const WINGLET: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes/winglet_holes.stl");
-
 /// Facet centroids and unit normals of a binary STL (test-only reader).
-fn stl_facets(file: &str) -> Vec<(DVec3, DVec3)> {
-    let bytes = std::fs::read(file).expect("shared mesh is present");
+fn stl_facets(file: &std::path::Path) -> Vec<(DVec3, DVec3)> {
+    let bytes = std::fs::read(file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
     let n = u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize;
     let f = |at: usize| f32::from_le_bytes(bytes[at..at + 4].try_into().unwrap()) as f64;
     let v = |at: usize| DVec3::new(f(at), f(at + 4), f(at + 8));
@@ -69,12 +70,12 @@ fn facet_raster(facets: &[(DVec3, DVec3)], step: f64, spacing: f64) -> Path {
 
 #[test]
 fn default_cell_reaches_the_winglet_raster_in_one_configuration() {
-    let facets = stl_facets(WINGLET);
+    let facets = stl_facets(&mesh_path("winglet_holes.stl"));
     let path = facet_raster(&facets, 29.4, 20.0);
     assert!(path.passes.len() > 30, "the raster covers the part ({} passes)", path.passes.len());
     let cell = Cell::default_cell();
     // Links are tested against the winglet itself.
-    let part = mft::mesh::load_file(std::path::Path::new(WINGLET), &mft::mesh::LoadOptions::default()).unwrap();
+    let part = load("winglet_holes.stl");
     let program = plan_program(&path, Some(&part.mesh), &cell, &MotionParams::default(), &ConfigParams::default())
         .unwrap_or_else(|e| panic!("{e}"));
     let scans = program.poses.iter().filter(|q| q.source.is_some()).count();
@@ -90,7 +91,7 @@ fn default_cell_reaches_the_winglet_raster_in_one_configuration() {
 fn travel_twist_is_reported_not_dropped() {
     // With x along travel the tool turns 180° between snake passes; whatever
     // the outcome, every pose is either solved or named in the error.
-    let facets = stl_facets(WINGLET);
+    let facets = stl_facets(&mesh_path("winglet_holes.stl"));
     let path = facet_raster(&facets, 29.4, 20.0);
     let params = MotionParams { twist: mft::geom::frames::Twist::Travel, ..MotionParams::default() };
     match plan_program(&path, None, &Cell::default_cell(), &params, &ConfigParams::default()) {

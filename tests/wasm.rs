@@ -1,7 +1,9 @@
 //! The wasm surface in a real browser (`wasm-pack test --headless --chrome`):
-//! loading the shared meshes, picking, planning and errors as JS `Error`s
+//! loading the test surfaces, picking, planning and errors as JS `Error`s
 //! with the library's message, KRL export.
 #![cfg(target_arch = "wasm32")]
+
+mod common;
 
 use js_sys::{Array, Float32Array, Function, Reflect, Uint32Array};
 use mft::wasm::{capabilities, export_krl, Planner};
@@ -10,8 +12,8 @@ use wasm_bindgen_test::*;
 
 wasm_bindgen_test_configure!(run_in_browser);
 
-const WINGLET: &[u8] = include_bytes!(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes/winglet_holes.stl"));
-const PLATE: &[u8] = include_bytes!(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes/plate_holes.stl"));
+const WINGLET: &[u8] = crate::mesh_bytes!("winglet_holes.stl");
+const PLATE: &[u8] = crate::mesh_bytes!("plate_holes.stl");
 
 fn get(v: &JsValue, key: &str) -> JsValue {
     Reflect::get(v, &JsValue::from_str(key)).unwrap()

@@ -24,11 +24,6 @@ pub fn report(name: &str, runs: usize, seconds: f64) {
     println!("{name:<48} median {:>10.3} ms  ({runs} runs)", seconds * 1e3);
 }
 
-/// Path of a shared test mesh (`../shared/meshes/NAME` beside the repository).
-pub fn shared_mesh(name: &str) -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/meshes").join(name)
-}
-
 /// On-CPU nanoseconds of this thread so far (Linux schedstat), if readable.
 pub fn thread_cpu_ns() -> Option<u64> {
     std::fs::read_to_string("/proc/thread-self/schedstat").ok()?.split_whitespace().next()?.parse().ok()

@@ -3,7 +3,9 @@
 //! `plan_program`, sent as the path JSON's toolpath, is accepted with the
 //! bridge's default limits on the 4 ms grid, corners and all.
 
-use mft::mesh::{load_file, LoadOptions};
+#[path = "../../tests/common/meshes.rs"]
+mod meshes;
+
 use mft::motion::MotionParams;
 use mft::path::Toolpath;
 use mft::plan::RasterParams;
@@ -12,11 +14,9 @@ use mft::robot::config::ConfigParams;
 use mft::robot::plan_program;
 use mft_bridge::motion::{StreamerConfig, Trajectory};
 
-const WINGLET: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/meshes/winglet_holes.stl");
-
 #[test]
 fn winglet_raster_from_the_planner_keeps_the_bridge_limits() {
-    let part = load_file(std::path::Path::new(WINGLET), &LoadOptions::default()).unwrap();
+    let part = meshes::load("winglet_holes.stl");
     let path = mft::plan::raster(&part, &RasterParams::new(1, 29.4)).unwrap();
     let cfg = StreamerConfig::default();
     // The fastest scan the bridge's speed limit (KUKA T1, 250 mm/s) allows,

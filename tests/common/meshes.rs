@@ -1,18 +1,40 @@
-//! Shared test meshes loaded with `mft::mesh::load_file`, and reference
-//! edges picked by their known shape.
+//! The test surfaces of known shape (`tests/data/README.md`): where they
+//! are, loaded with `mft::mesh::load_file`, and reference edges picked by
+//! their known shape. The one place that knows where the files are, for the
+//! tests, the benches, the example and (by `#[path]`) the bridge's tests.
 #![allow(dead_code)]
 
 use glam::DVec3;
 use mft::mesh::{load_file, LoadOptions, Part};
+use std::path::{Path, PathBuf};
 
-/// Path of a shared test mesh.
-pub fn shared(name: &str) -> std::path::PathBuf {
-    std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes")).join(name)
+/// The test surface that is the bundled sample, `samples/winglet_holes.stl`,
+/// rather than a second copy in `tests/data/`.
+pub const SAMPLE: &str = "winglet_holes.stl";
+
+/// Path of a test surface: `tests/data/NAME`, or `samples/NAME` for [`SAMPLE`].
+pub fn mesh_path(name: &str) -> PathBuf {
+    // This file is compiled into the bridge's tests too, whose crate is `bridge/`.
+    let crate_dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let repo = if env!("CARGO_PKG_NAME") == "mft-bridge" { crate_dir.join("..") } else { crate_dir.to_path_buf() };
+    repo.join(if name == SAMPLE { "samples" } else { "tests/data" }).join(name)
 }
 
-/// Loads a shared mesh with the default options.
+/// The bytes of a test surface, built into the test (the wasm tests have no
+/// file system): the same files as [`mesh_path`].
+#[macro_export]
+macro_rules! mesh_bytes {
+    ("winglet_holes.stl") => {
+        include_bytes!(concat!(env!("CARGO_MANIFEST_DIR"), "/samples/winglet_holes.stl"))
+    };
+    ($name:literal) => {
+        include_bytes!(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/", $name))
+    };
+}
+
+/// Loads a test surface with the default options.
 pub fn load(name: &str) -> Part {
-    load_file(&shared(name), &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"))
+    load_file(&mesh_path(name), &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// The numbered outer edge most of whose vertices satisfy `on_edge`.

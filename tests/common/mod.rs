@@ -341,3 +341,26 @@ pub fn coverage(mesh: &Mesh, passes: &[Pass], radius: f64) -> f64 {
     }
     covered / total
 }
+
+/// The number of holes (inner boundary loops).
+pub fn holes(part: &Part) -> usize {
+    part.boundary.loops.iter().filter(|l| l.kind == LoopKind::Hole).count()
+}
+
+/// Every interior edge is paired both ways, runs opposite to its twin, and
+/// every normal is unit and agrees with the winding.
+pub fn assert_consistent(part: &Part) {
+    let m = &part.mesh;
+    for h in 0..m.opposite.len() {
+        let o = m.opposite[h];
+        if o == NO_HALF_EDGE {
+            continue;
+        }
+        assert_eq!(m.opposite[o as usize] as usize, h);
+        let (a, b) = m.half_edge_vertices(h);
+        assert_eq!(m.half_edge_vertices(o as usize), (b, a), "twins must run opposite ways");
+    }
+    for f in 0..m.face_count() {
+        assert!((m.normals[f].length() - 1.0).abs() < 1e-12);
+    }
+}

@@ -9,7 +9,7 @@ import { spawn } from "node:child_process";
 import { existsSync } from "node:fs";
 import { writeFile } from "node:fs/promises";
 import { join } from "node:path";
-import { launch, openPage, waitStatus, shadowText, repo, dist, meshes, results } from "./harness.mjs";
+import { launch, openPage, waitStatus, shadowText, repo, dist, meshPath, results } from "./harness.mjs";
 
 const BIN = join(repo, "target/release/mft-bridge");
 const procs = new Set();
@@ -96,7 +96,7 @@ test("the page served by the bridge shows the Robot panel, connected with the pr
 
 test("a curve on the plate is sent, started, paused, resumed and runs to 100 %", async () => {
   const root = page.locator("mft-planner");
-  await root.locator("input.open").setInputFiles(join(meshes, "plate_holes.stl"));
+  await root.locator("input.open").setInputFiles(meshPath("plate_holes.stl"));
   await waitStatus(page, /Loaded plate_holes\.stl/);
   // A curve (straight, 30 mm from edge #2 on the flat plate): a raster's
   // linked passes are refused by the bridge's acceleration check for now

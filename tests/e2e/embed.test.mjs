@@ -4,7 +4,7 @@ import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { readFile } from "node:fs/promises";
 import { join } from "node:path";
-import { launch, serve, openPage, meshes, results } from "./harness.mjs";
+import { launch, serve, openPage, meshPath, results } from "./harness.mjs";
 
 let browser, server, page, errors;
 
@@ -37,7 +37,7 @@ test("the element mounts in a shadow root without leaking styles or globals", as
 });
 
 test("loadMesh, plan and exportKrl through the API, with events", async () => {
-  const bytes = [...(await readFile(join(meshes, "winglet_holes.stl")))];
+  const bytes = [...(await readFile(meshPath("winglet_holes.stl")))];
   const out = await page.evaluate(async (b) => {
     const events = [];
     for (const t of ["mft-mesh-loaded", "mft-plan-done", "mft-error"])

@@ -10,7 +10,9 @@ import { chromium } from "playwright-core";
 export const repo = fileURLToPath(new URL("../../", import.meta.url));
 /** The built page (MFT_DIST: another build, e.g. to measure an older version). */
 export const dist = process.env.MFT_DIST ?? join(repo, "www/dist");
-export const meshes = join(repo, "../shared/meshes");
+/** Path of a test surface: tests/data/NAME, or for the winglet the bundled
+ *  sample, samples/winglet_holes.stl (tests/data/README.md). */
+export const meshPath = (name) => join(repo, name === "winglet_holes.stl" ? "samples" : "tests/data", name);
 export const results = join(repo, "test-results");
 
 const TYPES = {

@@ -8,7 +8,7 @@ import { existsSync } from "node:fs";
 import { mkdtemp, readFile } from "node:fs/promises";
 import { tmpdir } from "node:os";
 import { join } from "node:path";
-import { launch, serve, openPage, waitStatus, meshes, repo } from "./harness.mjs";
+import { launch, serve, openPage, waitStatus, meshPath, repo } from "./harness.mjs";
 
 const cli = join(repo, "target/release/mft");
 let browser, server, page;
@@ -29,7 +29,7 @@ after(async () => {
 test("winglet raster KRL from the page equals the CLI's byte for byte", { timeout: 300000 }, async () => {
   assert.ok(existsSync(cli), `${cli} missing: cargo build --release --bin mft`);
   const dir = await mkdtemp(join(tmpdir(), "mft-parity-"));
-  const mesh = join(meshes, "winglet_holes.stl");
+  const mesh = meshPath("winglet_holes.stl");
   execFileSync(cli, ["raster", mesh, "--edge", "1", "--step", "29.4", "-o", join(dir, "path.json")]);
   execFileSync(cli, ["krl", join(dir, "path.json"), "--mesh", mesh, "--name", "winglet_holes", "-o", join(dir, "krl")]);
 

@@ -5,7 +5,7 @@ import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { readFile } from "node:fs/promises";
 import { join } from "node:path";
-import { launch, serve, openPage, shadowText, waitStatus, canvasPixels, pageXY, clickEdge, meshes, results } from "./harness.mjs";
+import { launch, serve, openPage, shadowText, waitStatus, canvasPixels, pageXY, clickEdge, meshPath, results } from "./harness.mjs";
 
 let browser, server, context, page, errors, caps;
 
@@ -34,7 +34,7 @@ test("first visit opens the bundled winglet with its numbered edges", async () =
 });
 
 test("a mesh loads through the file input and an edge is picked by clicking it", async () => {
-  await planner().locator("input.open").setInputFiles(join(meshes, "plate_holes.stl"));
+  await planner().locator("input.open").setInputFiles(meshPath("plate_holes.stl"));
   await waitStatus(page, /Loaded plate_holes\.stl/);
   await clickEdge(page, 2);
   assert.equal(await shadowText(page, ".edges button[aria-pressed=true]").then((t) => t.startsWith("#2")), true);
@@ -144,14 +144,14 @@ test("a corrupt file shows the library's message and the page keeps working", as
   const msg = await shadowText(page, ".message .text");
   assert.match(msg, /^broken\.stl: /);
   await shot("06-corrupt-file");
-  await planner().locator("input.open").setInputFiles(join(meshes, "winglet_holes.stl"));
+  await planner().locator("input.open").setInputFiles(meshPath("winglet_holes.stl"));
   await waitStatus(page, /Loaded winglet_holes\.stl/);
   assert.equal(await page.evaluate(() => document.querySelector("mft-planner").shadowRoot.querySelector(".message").hidden), true);
   assert.deepEqual(errors.filter((e) => !/Failed to load resource/.test(e)), []);
 });
 
 test("a mesh dropped onto the view opens", async () => {
-  const bytes = [...(await readFile(join(meshes, "plate_holes.stl")))];
+  const bytes = [...(await readFile(meshPath("plate_holes.stl")))];
   await page.evaluate((b) => {
     const view = document.querySelector("mft-planner").shadowRoot.querySelector(".view");
     const dt = new DataTransfer();
@@ -160,7 +160,7 @@ test("a mesh dropped onto the view opens", async () => {
     view.dispatchEvent(new DragEvent("drop", { dataTransfer: dt, bubbles: true, cancelable: true }));
   }, bytes);
   await waitStatus(page, /Loaded dropped_plate\.stl: 1,911 triangles/);
-  await planner().locator("input.open").setInputFiles(join(meshes, "winglet_holes.stl"));
+  await planner().locator("input.open").setInputFiles(meshPath("winglet_holes.stl"));
   await waitStatus(page, /Loaded winglet_holes\.stl/);
 });
 

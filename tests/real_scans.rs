@@ -1,0 +1,209 @@
+//! Tests on the real scans in `../shared/meshes/real/` beside the
+//! repository (open-source scans and parts, PLY, metres; its SOURCES.md
+//! gives their origins), which the repository does not hold: import and
+//! header counts, repair and topology, and rasters from every edge.
+//!
+//! Each test is `#[ignore]`d, so a plain `cargo test` lists them as ignored.
+//! `scripts/test.sh` runs them (`--ignored`) when the folder is there and
+//! prints "real scans: SKIPPED" with their number when it is not. Run, a
+//! test never passes without its data: a missing folder or scan fails it.
+mod common;
+
+use common::{assert_consistent, assert_on_mesh, holes};
+use mft::mesh::import::read_file;
+use mft::mesh::{load_file, LoadOptions, Part};
+use mft::plan::raster::{raster_passes, RasterParams};
+use mft::plan::Surface;
+use std::path::{Path, PathBuf};
+
+/// The scans SOURCES.md lists; each must be in the folder.
+const SCANS: [&str; 14] = [
+    "bez_big_hole.ply",
+    "bez_ocean.ply",
+    "bez_scan.ply",
+    "bez_scan_defect.ply",
+    "bez_small_hole.ply",
+    "raw_mesh.ply",
+    "roscon_multi_component_mesh.ply",
+    "roscon_puzzle_piece.ply",
+    "roscon_puzzle_piece_detailed.ply",
+    "snp_part_a493.ply",
+    "snp_part_small.ply",
+    "snp_results.ply",
+    "snp_wok.ply",
+    "wavy.ply",
+];
+
+/// `../shared/meshes/real/`, beside the repository.
+fn real_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/meshes/real")
+}
+
+/// Path of a real scan, which must be there.
+fn scan_path(name: &str) -> PathBuf {
+    let path = real_dir().join(name);
+    assert!(path.is_file(), "{} is missing (the real scans are ../shared/meshes/real, SOURCES.md)", path.display());
+    path
+}
+
+/// The names of the PLY files in the folder, sorted: at least every scan of [`SCANS`].
+fn every_scan() -> Vec<String> {
+    let dir = real_dir();
+    let entries = std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+    let mut names: Vec<String> = entries
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".ply"))
+        .collect();
+    names.sort();
+    for scan in SCANS {
+        assert!(names.iter().any(|n| n == scan), "{scan} is missing from {}", dir.display());
+    }
+    names
+}
+
+// ---------------------------------------------------------------- import (from tests/import.rs)
+
+/// Vertex count and fan-triangle count of a binary little-endian PLY whose
+/// elements are `vertex` (fixed-size scalars) then `face` with only a
+/// `list uchar int|uint vertex_indices`, decoded here independently of the importer.
+fn ply_counts(bytes: &[u8]) -> (usize, usize) {
+    let end = bytes.windows(11).position(|w| w == b"end_header\n").unwrap();
+    let header = std::str::from_utf8(&bytes[..end]).unwrap();
+    assert!(header.contains("format binary_little_endian 1.0\n"));
+    let (mut vertices, mut faces, mut vertex_size, mut in_vertex) = (0, 0, 0, false);
+    for line in header.lines() {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        match words.as_slice() {
+            ["element", "vertex", n] => (vertices, in_vertex) = (n.parse().unwrap(), true),
+            ["element", "face", n] => (faces, in_vertex) = (n.parse().unwrap(), false),
+            ["element", ..] => panic!("unexpected element: {line}"),
+            ["property", "list", "uchar", "int" | "uint", "vertex_indices"] => assert!(!in_vertex),
+            ["property", t, _] if in_vertex => {
+                vertex_size += match *t {
+                    "uchar" => 1,
+                    "float" => 4,
+                    "double" => 8,
+                    _ => panic!("{t}"),
+                }
+            }
+            _ => {}
+        }
+    }
+    let mut at = end + 11 + vertices * vertex_size;
+    let mut triangles = 0;
+    for _ in 0..faces {
+        let n = bytes[at] as usize;
+        triangles += n.saturating_sub(2);
+        at += 1 + 4 * n;
+    }
+    assert_eq!(at, bytes.len());
+    (vertices, triangles)
+}
+
+#[test]
+#[ignore = "needs ../shared/meshes/real; scripts/test.sh runs it when the folder is there"]
+fn every_real_ply_reads_with_its_header_counts_and_a_size_in_metres() {
+    let dir = real_dir();
+    let files: Vec<PathBuf> = every_scan().iter().map(|n| dir.join(n)).collect();
+    assert!(files.len() >= 14, "expected the real scans in {}", dir.display());
+    for path in files {
+        let (vertices, triangles) = ply_counts(&std::fs::read(&path).unwrap());
+        let mesh = read_file(&path).unwrap_or_else(|e| panic!("{e}"));
+        let name = path.file_name().unwrap().to_string_lossy();
+        assert_eq!(mesh.positions.len(), vertices, "{name}");
+        assert_eq!(mesh.triangles.len(), triangles, "{name}");
+        let (lo, hi) = mft::mesh::bounding_box(mesh.positions.iter().copied());
+        let size = (hi - lo).max_element();
+        assert!((0.01..20.0).contains(&size), "{name}: {size} m across is not a part in metres");
+    }
+}
+
+#[test]
+#[ignore = "needs ../shared/meshes/real; scripts/test.sh runs it when the folder is there"]
+fn wavy_ply_matches_its_documented_counts() {
+    let mesh = read_file(&scan_path("wavy.ply")).unwrap();
+    assert_eq!((mesh.positions.len(), mesh.triangles.len()), (757, 1347));
+}
+
+// ---------------------------------------------------------------- repair and topology (from tests/mesh_topology.rs)
+
+/// Loads a real scan in metres.
+fn real(name: &str) -> Part {
+    let metres = LoadOptions { units: mft::mesh::Units::M, ..LoadOptions::default() };
+    load_file(&scan_path(name), &metres).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+#[ignore = "needs ../shared/meshes/real; scripts/test.sh runs it when the folder is there"]
+fn every_real_scan_loads_in_metres_with_a_consistent_surface() {
+    let names = every_scan();
+    assert!(names.len() >= 10, "{names:?}");
+    for name in names {
+        let part = real(&name);
+        assert!(part.mesh.face_count() > 0, "{name}");
+        assert!(part.mesh.area() > 0.0, "{name}");
+        assert!(part.boundary.outer.is_some(), "{name} is an open surface");
+        assert!(!part.boundary.edges.is_empty(), "{name}");
+        assert!(part.warnings.iter().all(|w| !w.contains("metres")), "{name}: no unit warning with --units m");
+        assert_consistent(&part);
+    }
+}
+
+#[test]
+#[ignore = "needs ../shared/meshes/real; scripts/test.sh runs it when the folder is there"]
+fn raw_scan_reports_hundreds_of_holes() {
+    let part = real("raw_mesh.ply");
+    let h = holes(&part);
+    assert!((300..=500).contains(&h), "{h} holes");
+}
+
+#[test]
+#[ignore = "needs ../shared/meshes/real; scripts/test.sh runs it when the folder is there"]
+fn multi_component_scans_report_their_components_and_non_manifold_edges() {
+    let multi = real("roscon_multi_component_mesh.ply");
+    assert!(multi.components.len() >= 2);
+    assert!(multi.repairs.iter().any(|r| r.contains("kept component 1 of")));
+    assert_eq!(multi.non_manifold_edges, 2);
+    assert!(multi.warnings.iter().any(|w| w.contains("2 non-manifold edges")));
+    let bez = real("bez_scan.ply");
+    assert_eq!(bez.components.len(), 12);
+    assert!(bez.non_manifold_edges > 0);
+}
+
+#[test]
+#[ignore = "needs ../shared/meshes/real; scripts/test.sh runs it when the folder is there"]
+fn a_mesh_in_metres_loaded_as_millimetres_gets_a_warning() {
+    let part = load_file(&scan_path("snp_wok.ply"), &LoadOptions::default()).unwrap();
+    assert!(part.warnings.iter().any(|w| w.contains("probably in metres")), "{:?}", part.warnings);
+}
+
+// ---------------------------------------------------------------- planning (from tests/plan_shared.rs)
+
+/// Real scans (ragged boundaries, hundreds of loops): every raster from
+/// every edge either plans with all points on the mesh or says which
+/// parameter is out of reach; none panics or hangs.
+#[test]
+#[ignore = "needs ../shared/meshes/real; scripts/test.sh runs it when the folder is there"]
+fn real_scans_plan_on_the_mesh_or_name_the_parameter() {
+    for name in ["bez_scan_defect.ply", "raw_mesh.ply"] {
+        let opts = LoadOptions { units: mft::mesh::Units::M, ..LoadOptions::default() };
+        let part = load_file(&scan_path(name), &opts).unwrap();
+        let (lo, hi) = part.mesh.bounding_box();
+        let step = lo.distance(hi) / 30.0;
+        let mut planned = 0;
+        for e in &part.boundary.edges {
+            match raster_passes(Surface::from(&part), &e.half_edges, &RasterParams::new(e.id, step)) {
+                Ok(r) => {
+                    assert_on_mesh(&part.mesh, &r.passes);
+                    planned += 1;
+                }
+                Err(err) => assert!(err.to_string().starts_with("step:"), "{name} edge #{}: {err}", e.id),
+            }
+        }
+        assert!(
+            planned * 2 > part.boundary.edges.len(),
+            "{name}: {planned} of {} edges planned",
+            part.boundary.edges.len()
+        );
+    }
+}

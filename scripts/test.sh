@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets up and runs every check and test: formatting and lints, the docs,
 # the Rust library, CLI and bridge tests, the real scans' tests (when
-# ../shared/meshes/real is there), the benchmark and fuzz builds, then
+# ../shared/meshes/real is there), the bridge's load test, the benchmark
+# and fuzz builds, then
 # (once the page exists) the page's lint, the wasm tests in headless
 # Chromium and the end-to-end page tests. This is what CI runs (.ci/run).
 set -euo pipefail
@@ -37,6 +38,9 @@ else
   list=$(cargo test --workspace --release --locked --test real_scans -- --ignored --list)
   printf '\n== real scans: SKIPPED, %s not found (%s tests)\n' "$real" "$(grep -c ': test$' <<<"$list" || true)"
 fi
+
+printf '\n== bridge load test (40 s, CPU burners)\n'
+cargo test --workspace --release --locked --test load -- --ignored
 
 printf '\n== benchmarks and fuzz targets build\n'
 cargo bench --workspace --no-run --locked

@@ -7,6 +7,10 @@
 //! When the machine itself stalled longer than a cycle (a shared VM: see
 //! notes/bench-bridge.md), at most 1 % late answers are tolerated and the
 //! test says so loudly; `MFT_BRIDGE_STRICT_RT=1` requires zero regardless.
+//!
+//! It takes about 40 s with both cores loaded, so it is ignored by a plain
+//! `cargo test`; `scripts/test.sh` runs it on its own:
+//! `cargo test -p mft-bridge --release --test load -- --ignored`.
 
 mod common;
 
@@ -17,6 +21,7 @@ use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+#[ignore = "40 s with CPU burners; scripts/test.sh runs it on its own (-- --ignored)"]
 async fn ten_thousand_cycles_under_load_on_time_and_never_late() {
     let b = bridge().await;
     let path = circle(START, 60.0, 3.0, 36.0, 15.0, 0.0071);

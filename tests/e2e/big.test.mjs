@@ -1,6 +1,6 @@
 // A 1,000,000-triangle STL loads, draws and plans in the page with no
 // main-thread task over 100 ms (PerformanceObserver "longtask"; issue 5):
-// the figures go to test-results/big-mesh.json (notes/bench-web-view.md).
+// the figures go to test-results/big-mesh.json (BENCHMARKS.md, "Browser").
 // The view is orbited by a mouse drag while the plan runs.
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";

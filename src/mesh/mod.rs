@@ -1,4 +1,5 @@
-//! Triangle meshes: import (STL, PLY, OBJ), repair and topology.
+//! Triangle meshes: import (STL, PLY, OBJ), repair, topology, and queries
+//! (closest point, ray cast: [`query`]).
 //!
 //! [`Mesh`] is the clean surface every planner works on: welded vertices,
 //! no zero-area facets, consistently oriented triangles whose unit normals
@@ -12,6 +13,7 @@ mod fast_hash;
 pub mod import;
 mod load;
 mod orient;
+pub mod query;
 pub mod smooth;
 mod split;
 mod weld;

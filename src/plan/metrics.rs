@@ -3,14 +3,13 @@
 //! check the paper's aims (§3): every point on the mesh, passes at the set
 //! distance `d` apart, and 100 % coverage of the surface (Fig. 8c).
 
-mod bvh;
 mod grid;
 
 use glam::DVec3;
 
+use crate::mesh::query::MeshBvh;
 use crate::mesh::Mesh;
 use crate::path::{Pass, PassKind};
-use bvh::Bvh;
 use grid::Grid;
 
 /// The point of triangle `abc` closest to `p` (kept under this name for
@@ -38,24 +37,18 @@ pub fn point_to_mesh_distance(mesh: &Mesh, p: DVec3) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
-/// A bounding-volume hierarchy over the triangles of a mesh for
-/// closest-point queries.
+/// A mesh with the tree of its triangles ([`MeshBvh`]), for distances to
+/// the surface.
 #[derive(Debug, Clone)]
 pub struct MeshIndex<'a> {
     mesh: &'a Mesh,
-    tree: Bvh,
+    tree: MeshBvh,
 }
 
 impl<'a> MeshIndex<'a> {
     /// Builds the tree of triangle boxes.
     pub fn new(mesh: &'a Mesh) -> MeshIndex<'a> {
-        let boxes: Vec<(DVec3, DVec3)> = (0..mesh.face_count())
-            .map(|f| {
-                let [a, b, c] = mesh.corners(f);
-                (a.min(b).min(c), a.max(b).max(c))
-            })
-            .collect();
-        MeshIndex { mesh, tree: Bvh::build(&boxes) }
+        MeshIndex { mesh, tree: MeshBvh::new(mesh) }
     }
 
     /// The mesh this index was built on.
@@ -63,18 +56,11 @@ impl<'a> MeshIndex<'a> {
         self.mesh
     }
 
-    /// The point of the mesh closest to `p`, its triangle and its distance.
-    /// An empty mesh answers `(p, usize::MAX, ∞)`.
+    /// The point of the mesh closest to `p`, its triangle and its distance
+    /// ([`MeshBvh::closest_point`]). An empty mesh answers `(p, usize::MAX, ∞)`.
     pub fn closest_point(&self, p: DVec3) -> (DVec3, usize, f64) {
-        let found = self.tree.nearest(p, |f| {
-            let [a, b, c] = self.mesh.corners(f);
-            closest_point_on_triangle(p, a, b, c).distance(p)
-        });
-        match found {
-            Some((f, d)) => {
-                let [a, b, c] = self.mesh.corners(f);
-                (closest_point_on_triangle(p, a, b, c), f, d)
-            }
+        match self.tree.closest_point(self.mesh, p) {
+            Some(c) => (c.point, c.face, c.distance),
             None => (p, usize::MAX, f64::INFINITY),
         }
     }

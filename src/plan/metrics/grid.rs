@@ -1,10 +1,10 @@
-//! A uniform grid of boxes for nearest-item queries, shared by the
-//! triangle index and the pass-segment index of the metrics. Items are
-//! stored in every cell their bounding box touches (compressed rows).
+//! A uniform grid of boxes for nearest-item queries, the index of pass
+//! segments of the metrics. Items are stored in every cell their bounding
+//! box touches (compressed rows).
 
 use glam::DVec3;
 
-use super::bvh::box_distance;
+use crate::mesh::query::box_distance;
 
 /// Items binned by bounding box into cubic cells of side `cell`.
 #[derive(Debug, Clone)]

@@ -6,6 +6,7 @@
 // wasm-bindgen hands JS values (JsValue, Function) to exports by value.
 #![allow(clippy::needless_pass_by_value)]
 
+use crate::mesh::query::{display_mesh, MeshBvh};
 use crate::mesh::{load_bytes, LoadOptions, Part};
 use crate::path::Path;
 use js_sys::{Array, Float32Array, Function, Object, Reflect, Uint32Array};
@@ -86,6 +87,8 @@ fn krl_view(path_json: &str, params: JsValue, mesh: Option<&crate::mesh::Mesh>) 
 #[derive(Default)]
 pub struct Planner {
     part: Option<Part>,
+    /// The tree of `part`'s triangles, built once at load for `pick`.
+    faces: Option<MeshBvh>,
 }
 
 #[wasm_bindgen]
@@ -120,6 +123,7 @@ impl Planner {
         };
         let part = load_bytes(bytes, name, &options).map_err(|e| JsError::new(&e.to_string()))?;
         let view = part_view(&part, display_triangles.map_or(DISPLAY_TRIANGLES, |n| n as usize));
+        self.faces = Some(MeshBvh::new(&part.mesh));
         self.part = Some(part);
         Ok(view)
     }
@@ -156,17 +160,16 @@ impl Planner {
     /// The triangle hit first by the ray `origin + t * direction` (t ≥ 0):
     /// `{ face, point: [x, y, z], normal: [nx, ny, nz], t }`, or `null`.
     pub fn pick(&self, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, dz: f64) -> JsValue {
-        let Some(part) = &self.part else { return JsValue::NULL };
+        let (Some(part), Some(faces)) = (&self.part, &self.faces) else { return JsValue::NULL };
         let origin = glam::DVec3::new(ox, oy, oz);
         let dir = glam::DVec3::new(dx, dy, dz);
-        match pick::first_hit(&part.mesh, origin, dir) {
-            Some((face, t)) => {
+        match faces.cast_ray(&part.mesh, origin, dir) {
+            Some(hit) => {
                 let o = Object::new();
-                let p = origin + dir * t;
-                set(&o, "face", &JsValue::from_f64(face as f64));
-                set(&o, "t", &JsValue::from_f64(t));
-                set(&o, "point", &triple(p));
-                set(&o, "normal", &triple(part.mesh.normals[face]));
+                set(&o, "face", &JsValue::from_f64(hit.face as f64));
+                set(&o, "t", &JsValue::from_f64(hit.t));
+                set(&o, "point", &triple(hit.point));
+                set(&o, "normal", &triple(part.mesh.normals[hit.face]));
                 o.into()
             }
             None => JsValue::NULL,
@@ -215,8 +218,8 @@ fn part_view(part: &Part, display_triangles: usize) -> JsValue {
     set(&o, "area", &JsValue::from_f64(mesh.area()));
     let (lo, hi) = mesh.bounding_box();
     set(&o, "bbox", &Array::of2(&triple(lo), &triple(hi)));
-    let shown = display::mesh(mesh, display_triangles);
-    set(&o, "displayTriangles", &JsValue::from_f64((shown.indices.len() / 3) as f64));
+    let shown = display_mesh(mesh, display_triangles);
+    set(&o, "displayTriangles", &JsValue::from_f64(shown.triangle_count() as f64));
     set(&o, "positions", &Float32Array::from(&shown.positions[..]));
     set(&o, "normals", &Float32Array::from(&shown.normals[..]));
     set(&o, "indices", &Uint32Array::from(&shown.indices[..]));
@@ -251,93 +254,6 @@ fn part_view(part: &Part, display_triangles: usize) -> JsValue {
     set(&o, "repairs", &strings(&part.repairs));
     set(&o, "warnings", &strings(&part.warnings));
     o.into()
-}
-
-/// What the view draws: the mesh itself, or a vertex-clustered copy of a
-/// big one, with area-weighted vertex normals for smooth shading.
-mod display {
-    use crate::mesh::Mesh;
-    use glam::DVec3;
-    use std::collections::HashMap;
-
-    pub struct Shown {
-        pub positions: Vec<f32>,
-        pub normals: Vec<f32>,
-        pub indices: Vec<u32>,
-    }
-
-    pub fn mesh(mesh: &Mesh, max_triangles: usize) -> Shown {
-        if mesh.face_count() <= max_triangles {
-            return shown(&mesh.positions, &mesh.triangles);
-        }
-        // Cells sized so the surface covers about max_triangles / 2 of them
-        // (a triangulated surface has about twice as many triangles as vertices).
-        let cell = (mesh.area() / (max_triangles as f64 / 2.0)).sqrt().max(f64::MIN_POSITIVE);
-        let mut cluster_of_cell: HashMap<[i64; 3], u32> = HashMap::new();
-        let mut sums: Vec<(DVec3, u32)> = Vec::new();
-        let cluster: Vec<u32> = mesh
-            .positions
-            .iter()
-            .map(|p| {
-                let key = (*p / cell).floor().as_i64vec3().to_array();
-                let id = *cluster_of_cell.entry(key).or_insert_with(|| {
-                    sums.push((DVec3::ZERO, 0));
-                    sums.len() as u32 - 1
-                });
-                sums[id as usize].0 += *p;
-                sums[id as usize].1 += 1;
-                id
-            })
-            .collect();
-        let positions: Vec<DVec3> = sums.iter().map(|(s, n)| *s / *n as f64).collect();
-        let triangles: Vec<[u32; 3]> = mesh
-            .triangles
-            .iter()
-            .map(|t| t.map(|v| cluster[v as usize]))
-            .filter(|t| t[0] != t[1] && t[1] != t[2] && t[2] != t[0])
-            .collect();
-        shown(&positions, &triangles)
-    }
-
-    fn shown(positions: &[DVec3], triangles: &[[u32; 3]]) -> Shown {
-        let mut acc = vec![DVec3::ZERO; positions.len()];
-        for t in triangles {
-            let [a, b, c] = t.map(|v| positions[v as usize]);
-            let weighted = (b - a).cross(c - a); // length = twice the area
-            for &v in t {
-                acc[v as usize] += weighted;
-            }
-        }
-        let flat = |v: &DVec3| [v.x as f32, v.y as f32, v.z as f32];
-        Shown {
-            positions: positions.iter().flat_map(flat).collect(),
-            normals: acc.iter().map(|n| n.normalize_or_zero()).flat_map(|n| flat(&n)).collect(),
-            indices: triangles.iter().flatten().copied().collect(),
-        }
-    }
-}
-
-/// Ray picking for clicks on the surface (Möller–Trumbore, every triangle).
-mod pick {
-    use crate::mesh::Mesh;
-    use glam::DVec3;
-
-    /// The nearest triangle hit by `origin + t * dir`, t ≥ 0, and its `t`.
-    pub fn first_hit(mesh: &Mesh, origin: DVec3, dir: DVec3) -> Option<(usize, f64)> {
-        let mut best: Option<(usize, f64)> = None;
-        for f in 0..mesh.face_count() {
-            if let Some(t) = hit(mesh.corners(f), origin, dir) {
-                if best.is_none_or(|(_, bt)| t < bt) {
-                    best = Some((f, t));
-                }
-            }
-        }
-        best
-    }
-
-    fn hit(corners: [DVec3; 3], origin: DVec3, dir: DVec3) -> Option<f64> {
-        crate::geom::triangle::line_crosses_triangle(origin, dir, corners, 1e-12).filter(|&t| t >= 0.0)
-    }
 }
 
 /// The library kernels this surface calls, with the page's JSON read into

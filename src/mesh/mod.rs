@@ -1,5 +1,5 @@
 //! Triangle meshes: import (STL, PLY, OBJ), repair, topology, and queries
-//! (closest point, ray cast: [`query`]).
+//! (closest point, ray cast, display buffers: [`query`]).
 //!
 //! [`Mesh`] is the clean surface every planner works on: welded vertices,
 //! no zero-area facets, consistently oriented triangles whose unit normals

@@ -5,7 +5,7 @@
 
 use super::walk::{walk_section, SectionEnd, WalkStart};
 use super::{Location, Mark, Surface, EPS};
-use crate::geom::{closest_on_triangle, Plane};
+use crate::geom::{closest_on_triangle, distance_to_segment, Plane};
 use serde::{Deserialize, Serialize};
 
 /// How densely a pass is written out.
@@ -181,7 +181,7 @@ pub fn thin(s: Surface, dense: &[Mark], r: &Resample) -> Vec<Mark> {
                 break;
             }
             let (a, b) = (dense[i].p, dense[j].p);
-            if (i + 1..j).all(|k| segment_distance(a, b, dense[k].p) <= r.tolerance) {
+            if (i + 1..j).all(|k| distance_to_segment(dense[k].p, a, b) <= r.tolerance) {
                 best = j;
             } else {
                 break;
@@ -230,12 +230,4 @@ pub(crate) fn split_chord(s: Surface, a: &Mark, b: &Mark, pieces: usize, out: &m
         }
         k < pieces && ch.before < 2.0 * total
     });
-}
-
-/// Distance from `x` to segment `a`–`b`.
-pub fn segment_distance(a: glam::DVec3, b: glam::DVec3, x: glam::DVec3) -> f64 {
-    let v = b - a;
-    let vv = v.length_squared();
-    let t = if vv > 0.0 { ((x - a).dot(v) / vv).clamp(0.0, 1.0) } else { 0.0 };
-    (a + v * t).distance(x)
 }

@@ -3,10 +3,9 @@
 //! the skew-line construction and slid along the boundary to distance `d`;
 //! runs split at holes with their split ends on the hole's edge.
 
-use super::grid::SegmentGrid;
+use super::grid::{SegmentGrid, RAY};
 use super::level::Level;
-use super::RAY;
-use crate::geom::{closest_points, Plane};
+use crate::geom::{closest_points, root_on_segment, Plane};
 use crate::path::Segment;
 use crate::plan::resample::{resample_with, Resample};
 use crate::plan::walk::{walk_distance, walk_section, SectionEnd, WalkEnd, WalkStart};
@@ -175,44 +174,6 @@ fn to_boundary(s: Surface, end: &Mark, dir: DVec3, ends: &Ends, limit: f64) -> V
         }
     }
     trace
-}
-
-/// The zero of `f` between `a` and `b` (values of opposite sign), by the
-/// Illinois variant of regula falsi: a handful of evaluations for the nearly
-/// linear distance along a short boundary segment.
-pub(crate) fn root_on_segment(f: &dyn Fn(DVec3) -> f64, a: DVec3, fa: f64, b: DVec3, fb: f64) -> DVec3 {
-    let (mut a, mut fa, mut b, mut fb) = (a, fa, b, fb);
-    let mut side = 0;
-    for _ in 0..50 {
-        let t = if fa != fb { (fa / (fa - fb)).clamp(0.0, 1.0) } else { 0.5 };
-        let c = a.lerp(b, t);
-        if a.distance(b) < 1e-9 {
-            return c;
-        }
-        let fc = f(c);
-        if fc == 0.0 {
-            return c;
-        }
-        if (fc <= 0.0) == (fa <= 0.0) {
-            a = c;
-            fa = fc;
-            if side == -1 {
-                fb *= 0.5;
-            }
-            side = -1;
-        } else {
-            b = c;
-            fb = fc;
-            if side == 1 {
-                fa *= 0.5;
-            }
-            side = 1;
-        }
-        if fc.abs() < 1e-10 {
-            return c;
-        }
-    }
-    a.lerp(b, 0.5)
 }
 
 /// From `x` on boundary half-edge `h`, the nearest point along its loop

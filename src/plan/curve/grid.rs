@@ -1,9 +1,13 @@
 //! Reference segments bucketed in a uniform grid, for "is another part of
 //! the reference nearer than this?" in time independent of its length.
 
+use crate::geom::closest_on_segment;
 use glam::DVec3;
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
+
+/// Tag of the end rays in an offset's grid (queries for the reference itself skip them).
+pub const RAY: u32 = 1;
 
 /// Reference segments bucketed in a uniform grid, for "is another part of
 /// the reference nearer than this?" in time independent of its length.
@@ -105,7 +109,7 @@ impl<'a> SegmentGrid<'a> {
                         if *tag == skip {
                             continue;
                         }
-                        let d2 = segment_distance_squared(*a, *b, p);
+                        let d2 = closest_on_segment(p, *a, *b).distance_squared(p);
                         if d2 < best2 {
                             best2 = d2;
                             best = d2.sqrt();
@@ -120,12 +124,4 @@ impl<'a> SegmentGrid<'a> {
             limit.max(0.0) + 1.0
         }
     }
-}
-
-/// Squared distance from `x` to segment `a`–`b`.
-fn segment_distance_squared(a: DVec3, b: DVec3, x: DVec3) -> f64 {
-    let v = b - a;
-    let vv = v.length_squared();
-    let t = if vv > 0.0 { ((x - a).dot(v) / vv).clamp(0.0, 1.0) } else { 0.0 };
-    (a + v * t).distance_squared(x)
 }

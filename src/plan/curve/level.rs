@@ -14,9 +14,8 @@
 //! previous pass, not the simplified polyline the loop tests use), found by
 //! following the nearest segment along it from point to point.
 
-use super::ends::root_on_segment;
-use crate::geom::closest_on_triangle;
-use crate::plan::resample::{segment_distance, split_chord};
+use crate::geom::{closest_on_triangle, distance_to_segment, root_on_segment};
+use crate::plan::resample::split_chord;
 use crate::plan::{Mark, Surface};
 use glam::DVec3;
 
@@ -224,7 +223,7 @@ impl<'a> Level<'a> {
                 continue;
             }
             for (seg, w) in points.windows(2).enumerate() {
-                let d = segment_distance(w[0], w[1], p);
+                let d = distance_to_segment(p, w[0], w[1]);
                 if d < best.0 {
                     best = (d, Foot { line, seg });
                 }
@@ -240,7 +239,7 @@ impl<'a> Level<'a> {
             return line[0].distance(p);
         }
         let (lo, hi) = (foot.seg.saturating_sub(LOOK), (foot.seg + LOOK).min(line.len() - 2));
-        (lo..=hi).map(|i| segment_distance(line[i], line[i + 1], p)).fold(f64::INFINITY, f64::min)
+        (lo..=hi).map(|i| distance_to_segment(p, line[i], line[i + 1])).fold(f64::INFINITY, f64::min)
     }
 }
 
@@ -252,7 +251,7 @@ pub(crate) fn descend_along(line: &[DVec3], seg: &mut usize, p: DVec3, look: usi
         return line.first().map_or(f64::INFINITY, |q| q.distance(p));
     }
     let last = line.len() - 2;
-    let at = |i: usize| segment_distance(line[i], line[i + 1], p);
+    let at = |i: usize| distance_to_segment(p, line[i], line[i + 1]);
     *seg = (*seg).min(last);
     let mut best = at(*seg);
     loop {
@@ -321,7 +320,7 @@ fn edge_holding(s: Surface, m: &Mark) -> Option<(DVec3, DVec3)> {
     let scale = p0.distance(p1).max(p1.distance(p2)).max(p2.distance(p0));
     [(p0, p1), (p1, p2), (p2, p0)]
         .into_iter()
-        .map(|(a, b)| (segment_distance(a, b, m.p), a, b))
+        .map(|(a, b)| (distance_to_segment(m.p, a, b), a, b))
         .filter(|e| e.0 <= 1e-9 * scale)
         .min_by(|x, y| x.0.total_cmp(&y.0))
         .map(|(_, a, b)| (a, b))

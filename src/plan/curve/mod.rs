@@ -16,6 +16,7 @@
 use super::error::positive;
 use super::resample::{default_max_gap, default_tolerance, resample, Resample};
 use super::{Mark, PlanError, Surface};
+use crate::geom::simplify;
 use crate::mesh::boundary::Boundary;
 use crate::mesh::Part;
 use crate::path::{MeshRef, Pass, Path, PathKind, Segment};
@@ -29,7 +30,7 @@ mod reference;
 mod runs;
 
 pub(crate) use ends::{extend_ends, split_at_holes, Ends};
-pub use grid::SegmentGrid;
+pub use grid::{SegmentGrid, RAY};
 use level::Level;
 pub use reference::{seed_start, Reference, Seed};
 pub use runs::{walk_runs, walk_runs_and_fills};
@@ -163,37 +164,6 @@ pub fn offset(s: Surface, reference: &Reference, d: f64, r: &Resample) -> Offset
     }
     out
 }
-
-/// Douglas–Peucker: the fewest points of `line` keeping every dropped point
-/// within `tol` of the simplified line.
-pub fn simplify(line: &[DVec3], tol: f64) -> Vec<DVec3> {
-    if line.len() < 3 {
-        return line.to_vec();
-    }
-    let mut keep = vec![false; line.len()];
-    keep[0] = true;
-    keep[line.len() - 1] = true;
-    let mut stack = vec![(0, line.len() - 1)];
-    while let Some((a, b)) = stack.pop() {
-        let (mut worst, mut at) = (0.0, a);
-        for i in a + 1..b {
-            let e = super::resample::segment_distance(line[a], line[b], line[i]);
-            if e > worst {
-                worst = e;
-                at = i;
-            }
-        }
-        if worst > tol {
-            keep[at] = true;
-            stack.push((a, at));
-            stack.push((at, b));
-        }
-    }
-    line.iter().zip(&keep).filter(|(_, &k)| k).map(|(p, _)| *p).collect()
-}
-
-/// Tag of the end rays in an offset's grid (queries for the reference itself skip them).
-pub const RAY: u32 = 1;
 
 /// The reference polylines, each continued 2 d straight on past both ends
 /// (along the direction over its last quarter step).

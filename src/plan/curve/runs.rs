@@ -4,10 +4,9 @@
 //! dropped, their corners put back (skew lines, Eqs. 4–9); and the fill
 //! and closing runs beside holes and before the far boundary.
 
-use super::grid::SegmentGrid;
+use super::grid::{SegmentGrid, RAY};
 use super::level::descend_along;
 use super::reference::{seed_start, Reference, Seed};
-use super::RAY;
 use crate::geom::{closest_points, Plane};
 use crate::plan::walk::{walk_distance, Landing, WalkEnd, WalkStart};
 use crate::plan::{Location, Mark, Surface, EPS};

@@ -28,52 +28,47 @@ const LEAF: usize = 4;
 impl Bvh {
     /// The tree of `boxes` (min, max); item `i` is `boxes[i]`.
     pub(crate) fn build(boxes: &[(DVec3, DVec3)]) -> Bvh {
-        let mut order: Vec<u32> = (0..boxes.len() as u32).collect();
-        let centres: Vec<DVec3> = boxes.iter().map(|(a, b)| 0.5 * (*a + *b)).collect();
+        // Centres and item numbers, moved about together so that each split
+        // reads them in order.
+        let mut items: Vec<(DVec3, u32)> = boxes.iter().zip(0..).map(|((lo, hi), i)| (0.5 * (*lo + *hi), i)).collect();
         let mut bvh = Bvh { nodes: Vec::with_capacity(2 * boxes.len() / LEAF + 1), order: Vec::new() };
         if !boxes.is_empty() {
             bvh.nodes.push(Node { lo: DVec3::ZERO, hi: DVec3::ZERO, first: 0, count: 0 });
-            bvh.split(0, 0, boxes.len(), &mut order, boxes, &centres);
+            bvh.split(0, 0, &mut items, boxes);
         }
-        bvh.order = order;
+        bvh.order = items.iter().map(|(_, i)| *i).collect();
         bvh
     }
 
-    fn split(
-        &mut self,
-        node: usize,
-        start: usize,
-        end: usize,
-        order: &mut [u32],
-        boxes: &[(DVec3, DVec3)],
-        centres: &[DVec3],
-    ) {
-        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
-        let (mut clo, mut chi) = (lo, hi);
-        for &i in &order[start..end] {
-            lo = lo.min(boxes[i as usize].0);
-            hi = hi.max(boxes[i as usize].1);
-            clo = clo.min(centres[i as usize]);
-            chi = chi.max(centres[i as usize]);
-        }
-        self.nodes[node].lo = lo;
-        self.nodes[node].hi = hi;
-        if end - start <= LEAF {
-            self.nodes[node].first = start as u32;
-            self.nodes[node].count = (end - start) as u32;
+    /// Makes `node` the node of `items`, slots `start..` of the order: a leaf
+    /// of at most `LEAF` items, or two children holding the halves by centre
+    /// along the longest side of the centres' box. Its box is that of its
+    /// items, or of its children.
+    fn split(&mut self, node: usize, start: usize, items: &mut [(DVec3, u32)], boxes: &[(DVec3, DVec3)]) {
+        if items.len() <= LEAF {
+            let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+            for (_, i) in items.iter() {
+                lo = lo.min(boxes[*i as usize].0);
+                hi = hi.max(boxes[*i as usize].1);
+            }
+            self.nodes[node] = Node { lo, hi, first: start as u32, count: items.len() as u32 };
             return;
         }
-        let axis = (chi - clo).max_position();
-        let mid = (start + end) / 2;
-        order[start..end].select_nth_unstable_by(mid - start, |a, b| {
-            centres[*a as usize][axis].total_cmp(&centres[*b as usize][axis])
-        });
+        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+        for (c, _) in items.iter() {
+            lo = lo.min(*c);
+            hi = hi.max(*c);
+        }
+        let axis = (hi - lo).max_position();
+        let mid = items.len() / 2;
+        items.select_nth_unstable_by(mid, |a, b| a.0[axis].total_cmp(&b.0[axis]));
         let left = self.nodes.len();
-        self.nodes.push(Node { lo, hi, first: 0, count: 0 });
-        self.nodes.push(Node { lo, hi, first: 0, count: 0 });
-        self.nodes[node].first = left as u32;
-        self.split(left, start, mid, order, boxes, centres);
-        self.split(left + 1, mid, end, order, boxes, centres);
+        self.nodes.extend([self.nodes[node]; 2]);
+        let (a, b) = items.split_at_mut(mid);
+        self.split(left, start, a, boxes);
+        self.split(left + 1, start + mid, b, boxes);
+        let (l, r) = (self.nodes[left], self.nodes[left + 1]);
+        self.nodes[node] = Node { lo: l.lo.min(r.lo), hi: l.hi.max(r.hi), first: left as u32, count: 0 };
     }
 
     /// The box (min, max) around every item; `None` for an empty tree.

@@ -45,6 +45,7 @@ impl MeshBvh {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mesh::query::random;
     use std::f64::consts::PI;
 
     /// The same as the tree, by trying every triangle.
@@ -59,14 +60,6 @@ mod tests {
             }
         }
         best
-    }
-
-    fn random(seed: u64) -> impl FnMut() -> f64 {
-        let mut seed = seed;
-        move || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        }
     }
 
     #[test]

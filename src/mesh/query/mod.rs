@@ -12,3 +12,14 @@ pub use bvh::MeshBvh;
 pub use closest::ClosestPoint;
 pub use display::{display_mesh, DisplayMesh};
 pub use ray::RayHit;
+
+/// Numbers in [0, 1) from a fixed seed (a 64-bit LCG): the random queries
+/// of the tests, the same on every run.
+#[cfg(test)]
+fn random(seed: u64) -> impl FnMut() -> f64 {
+    let mut seed = seed;
+    move || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    }
+}

@@ -77,6 +77,7 @@ fn entry(origin: DVec3, dir: DVec3, lo: DVec3, hi: DVec3) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mesh::query::random;
 
     /// The same as the tree, by trying every triangle (the page's pick before the tree).
     fn brute_force(mesh: &Mesh, origin: DVec3, dir: DVec3) -> Option<RayHit> {
@@ -89,14 +90,6 @@ mod tests {
             }
         }
         best
-    }
-
-    fn random(seed: u64) -> impl FnMut() -> f64 {
-        let mut seed = seed;
-        move || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        }
     }
 
     /// A wavy sheet over [0, 300] x [0, 200], folded so that rays cross it

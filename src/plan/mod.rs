@@ -19,8 +19,9 @@ pub mod walk;
 pub use curve::{curve, CurveParams};
 pub use error::PlanError;
 pub use point::{point, PointParams};
-pub use raster::{raster, raster_with_progress, RasterParams};
-pub use spiral::{spiral, Centre, SpiralParams};
+pub use raster::{raster, raster_with_progress, RasterParams, DEFAULT_STEP};
+pub use resample::{DEFAULT_MAX_GAP, DEFAULT_TOLERANCE};
+pub use spiral::{spiral, Centre, SpiralParams, DEFAULT_ANGLES_PER_TURN};
 
 use crate::mesh::boundary::Boundary;
 use crate::mesh::{Mesh, Part};

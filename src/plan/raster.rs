@@ -5,12 +5,16 @@
 
 use super::curve::{edge_half_edges, offset, resample_params, Reference, SegmentGrid};
 use super::error::positive;
-use super::resample::{default_max_gap, default_tolerance};
+use super::resample::{default_max_gap, default_tolerance, DEFAULT_MAX_GAP, DEFAULT_TOLERANCE};
 use super::{PlanError, Surface};
 use crate::mesh::Part;
 use crate::path::{MeshRef, Pass, Path, PathKind, Segment};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
+
+/// The step offered where a step has a default, mm: the paper's probe
+/// (Mineo et al. 2017 plan their winglet rasters 29.4 mm apart).
+pub const DEFAULT_STEP: f64 = 29.4;
 
 /// Request for a raster.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -26,8 +30,12 @@ pub struct RasterParams {
     /// is used after the list runs out.
     #[serde(default)]
     pub steps: Vec<f64>,
+    /// Largest distance between consecutive points along a pass, mm
+    /// (default [`DEFAULT_MAX_GAP`]).
     #[serde(default = "default_max_gap")]
     pub max_gap: f64,
+    /// Largest distance a chord between consecutive points may stray from
+    /// the mesh, mm (default [`DEFAULT_TOLERANCE`]).
     #[serde(default = "default_tolerance")]
     pub tolerance: f64,
     /// Add a closing pass when the strip left is wider than half a step.
@@ -50,8 +58,8 @@ impl RasterParams {
             step,
             first: None,
             steps: Vec::new(),
-            max_gap: default_max_gap(),
-            tolerance: default_tolerance(),
+            max_gap: DEFAULT_MAX_GAP,
+            tolerance: DEFAULT_TOLERANCE,
             closing: true,
             fill_holes: true,
         }

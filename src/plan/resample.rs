@@ -18,18 +18,26 @@ pub struct Resample {
     pub tolerance: f64,
 }
 
+/// The default [`Resample::max_gap`], mm.
+pub const DEFAULT_MAX_GAP: f64 = 5.0;
+
+/// The default [`Resample::tolerance`], mm.
+pub const DEFAULT_TOLERANCE: f64 = 0.05;
+
 impl Default for Resample {
     fn default() -> Resample {
-        Resample { max_gap: default_max_gap(), tolerance: default_tolerance() }
+        Resample { max_gap: DEFAULT_MAX_GAP, tolerance: DEFAULT_TOLERANCE }
     }
 }
 
+/// [`DEFAULT_MAX_GAP`], for serde's `default = "..."`.
 pub fn default_max_gap() -> f64 {
-    5.0
+    DEFAULT_MAX_GAP
 }
 
+/// [`DEFAULT_TOLERANCE`], for serde's `default = "..."`.
 pub fn default_tolerance() -> f64 {
-    0.05
+    DEFAULT_TOLERANCE
 }
 
 /// Longest run of dense points one output segment may skip.

@@ -7,7 +7,7 @@ use super::curve::{extend_ends, resample_params, split_at_holes, Ends, SegmentGr
 use super::error::positive;
 use super::lift;
 use super::measure::SectionLength;
-use super::resample::{default_max_gap, default_tolerance};
+use super::resample::{default_max_gap, default_tolerance, DEFAULT_MAX_GAP, DEFAULT_TOLERANCE};
 use super::walk::{lifted, walk_section, WalkStart, MAX_PANEL};
 use super::{Location, Mark, PlanError, Surface};
 use crate::geom::{closest_on_triangle, Plane};
@@ -35,20 +35,25 @@ pub struct SpiralParams {
     pub centre: Centre,
     /// Distance between turns along the surface, mm.
     pub pitch: f64,
-    /// Cutting planes per turn (default 180, every 2°).
+    /// Cutting planes per turn (default [`DEFAULT_ANGLES_PER_TURN`]).
     #[serde(default = "default_angles")]
     pub angles_per_turn: usize,
     /// Surface distance of the spiral's first point from the centre, mm.
     #[serde(default)]
     pub start: f64,
+    /// As [`RasterParams::max_gap`](super::RasterParams::max_gap).
     #[serde(default = "default_max_gap")]
     pub max_gap: f64,
+    /// As [`RasterParams::tolerance`](super::RasterParams::tolerance).
     #[serde(default = "default_tolerance")]
     pub tolerance: f64,
 }
 
+/// The default cutting planes per turn of a spiral: every 2°.
+pub const DEFAULT_ANGLES_PER_TURN: usize = 180;
+
 fn default_angles() -> usize {
-    180
+    DEFAULT_ANGLES_PER_TURN
 }
 
 impl SpiralParams {
@@ -57,10 +62,10 @@ impl SpiralParams {
         SpiralParams {
             centre,
             pitch,
-            angles_per_turn: default_angles(),
+            angles_per_turn: DEFAULT_ANGLES_PER_TURN,
             start: 0.0,
-            max_gap: default_max_gap(),
-            tolerance: default_tolerance(),
+            max_gap: DEFAULT_MAX_GAP,
+            tolerance: DEFAULT_TOLERANCE,
         }
     }
 }

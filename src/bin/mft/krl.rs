@@ -36,32 +36,33 @@ pub struct KrlArgs {
 }
 
 /// The robot program options, shared by `mft krl` and the planners' `--krl`.
+/// Their defaults are the library's (`MotionParams`, `ConfigParams`, `KrlOptions`).
 #[derive(clap::Args)]
 #[command(next_help_heading = "Robot program")]
 pub struct RobotArgs {
     /// Cell description (JSON); the built-in cells/default.json if absent.
     #[arg(long)]
     cell: Option<PathBuf>,
-    /// TCP distance from the surface along the normal, mm [default: 35].
-    #[arg(long)]
-    standoff: Option<f64>,
-    /// Scan speed, mm/s [default: 100].
-    #[arg(long)]
-    speed: Option<f64>,
-    /// Acceleration limit along the path, mm/s² [default: 500].
-    #[arg(long)]
-    accel: Option<f64>,
-    /// Lift of links that would cut the part or cross a hole, mm [default: 50].
-    #[arg(long)]
-    retract: Option<f64>,
-    /// Smallest allowed |A5|, degrees [default: 5].
-    #[arg(long)]
-    singularity_margin: Option<f64>,
-    /// Smooth the tool axis along each scan over this many mm [default: 0,
-    /// the facet normals]: facet normals jump at triangle edges and, at a
-    /// standoff, zig-zag the TCP, which the corner limits slow down.
-    #[arg(long, value_name = "MM")]
-    smooth_normals: Option<f64>,
+    /// TCP distance from the surface along the normal, mm.
+    #[arg(long, default_value_t = MotionParams::default().standoff)]
+    standoff: f64,
+    /// Scan speed, mm/s.
+    #[arg(long, default_value_t = MotionParams::default().speed)]
+    speed: f64,
+    /// Acceleration limit along the path, mm/s².
+    #[arg(long, default_value_t = MotionParams::default().accel)]
+    accel: f64,
+    /// Lift of links that would cut the part or cross a hole, mm.
+    #[arg(long, default_value_t = MotionParams::default().retract)]
+    retract: f64,
+    /// Smallest allowed |A5|, degrees.
+    #[arg(long, default_value_t = ConfigParams::default().singularity_margin)]
+    singularity_margin: f64,
+    /// Smooth the tool axis along each scan over this many mm (0: the facet
+    /// normals): facet normals jump at triangle edges and, at a standoff,
+    /// zig-zag the TCP, which the corner limits slow down.
+    #[arg(long, value_name = "MM", default_value_t = MotionParams::default().smooth_normals)]
+    smooth_normals: f64,
     /// Rotation about the normal: `minimal` (steady wrist) or `travel` (x along travel).
     #[arg(long, value_parser = ["minimal", "travel"])]
     twist: Option<String>,
@@ -74,12 +75,12 @@ pub struct RobotArgs {
     /// Also write NAME.csv (x,y,z,a,b,c,t,v).
     #[arg(long)]
     csv: bool,
-    /// Program name, ≤ 24 characters [default: MFT_PATH].
-    #[arg(long)]
-    name: Option<String>,
-    /// Most motion lines per module before splitting [default: 1400].
-    #[arg(long)]
-    max_lines: Option<usize>,
+    /// Program name, ≤ 24 characters.
+    #[arg(long, default_value_t = KrlOptions::default().name)]
+    name: String,
+    /// Most motion lines per module before splitting.
+    #[arg(long, default_value_t = KrlOptions::default().max_lines)]
+    max_lines: usize,
 }
 
 pub fn run(a: &KrlArgs) -> Result<(), String> {
@@ -102,11 +103,11 @@ pub fn run(a: &KrlArgs) -> Result<(), String> {
 pub fn robot_options(a: &RobotArgs) -> Result<RobotOptions, String> {
     let d = MotionParams::default();
     let motion = MotionParams {
-        standoff: a.standoff.unwrap_or(d.standoff),
-        speed: a.speed.unwrap_or(d.speed),
-        accel: a.accel.unwrap_or(d.accel),
-        retract: a.retract.unwrap_or(d.retract),
-        smooth_normals: a.smooth_normals.unwrap_or(d.smooth_normals),
+        standoff: a.standoff,
+        speed: a.speed,
+        accel: a.accel,
+        retract: a.retract,
+        smooth_normals: a.smooth_normals,
         twist: match a.twist.as_deref() {
             Some("travel") => Twist::Travel,
             Some(_) => Twist::Minimal,
@@ -121,17 +122,8 @@ pub fn robot_options(a: &RobotArgs) -> Result<RobotOptions, String> {
         }
         other => other.to_string(),
     })?;
-    let mut config = ConfigParams::default();
-    if let Some(m) = a.singularity_margin {
-        config.singularity_margin = m;
-    }
-    let k = KrlOptions::default();
-    let opts = KrlOptions {
-        name: a.name.clone().unwrap_or(k.name),
-        axes: a.axes,
-        max_lines: a.max_lines.unwrap_or(k.max_lines),
-        ..k
-    };
+    let config = ConfigParams { singularity_margin: a.singularity_margin, ..ConfigParams::default() };
+    let opts = KrlOptions { name: a.name.clone(), axes: a.axes, max_lines: a.max_lines, ..KrlOptions::default() };
     mft::export::krl::validate_name(&opts.name).map_err(|e| e.to_string())?;
     Ok((motion, config, opts))
 }

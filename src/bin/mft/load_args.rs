@@ -12,7 +12,7 @@ pub struct LoadArgs {
     #[arg(long, value_enum, default_value = "mm")]
     pub units: UnitArg,
     /// Weld vertices closer than this, in mm.
-    #[arg(long = "weld", value_name = "MM", default_value_t = 1e-3, allow_negative_numbers = true)]
+    #[arg(long = "weld", value_name = "MM", default_value_t = LoadOptions::default().weld_tolerance, allow_negative_numbers = true)]
     pub weld_tolerance: f64,
     /// Keep this connected component (1 = largest by area) instead of the largest.
     #[arg(long, value_name = "N")]
@@ -23,10 +23,10 @@ pub struct LoadArgs {
     pub tool_side: String,
     /// Corner detection: the stretch of boundary each side of a vertex, as a
     /// fraction of the loop length.
-    #[arg(long, value_name = "FRACTION", default_value_t = 0.01, allow_negative_numbers = true)]
+    #[arg(long, value_name = "FRACTION", default_value_t = LoadOptions::default().corner_stretch, allow_negative_numbers = true)]
     pub corner_stretch: f64,
     /// Corner detection: the least turn over the stretch that makes a corner, degrees.
-    #[arg(long, value_name = "DEG", default_value_t = 35.0, allow_negative_numbers = true)]
+    #[arg(long, value_name = "DEG", default_value_t = LoadOptions::default().corner_angle, allow_negative_numbers = true)]
     pub corner_angle: f64,
 }
 

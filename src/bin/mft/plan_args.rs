@@ -7,6 +7,7 @@ use clap::Args;
 use mft::mesh::edges::edge_near;
 use mft::mesh::Part;
 use mft::path::Path;
+use mft::plan::{DEFAULT_MAX_GAP, DEFAULT_TOLERANCE};
 use std::path::PathBuf;
 
 /// The reference edge: `--edge N` or `--edge-near X,Y,Z`.
@@ -41,10 +42,10 @@ pub fn edge_by_point(part: &Part, text: &str) -> Result<usize, String> {
 #[derive(Args, Debug, Clone)]
 pub struct SampleArgs {
     /// Largest distance between consecutive points along a pass, mm.
-    #[arg(long, value_name = "MM", default_value_t = 5.0, allow_negative_numbers = true)]
+    #[arg(long, value_name = "MM", default_value_t = DEFAULT_MAX_GAP, allow_negative_numbers = true)]
     pub max_gap: f64,
     /// How far the straight segment between consecutive points may leave the mesh, mm.
-    #[arg(long, value_name = "MM", default_value_t = 0.05, allow_negative_numbers = true)]
+    #[arg(long, value_name = "MM", default_value_t = DEFAULT_TOLERANCE, allow_negative_numbers = true)]
     pub tolerance: f64,
 }
 

@@ -7,7 +7,7 @@ use crate::plan_args::{edge_by_point, EdgeArgs, OutputArgs, SampleArgs};
 use clap::Args;
 use mft::mesh::{load_file, Part};
 use mft::path::Path;
-use mft::plan::{Centre, CurveParams, PointParams, RasterParams, SpiralParams};
+use mft::plan::{Centre, CurveParams, PointParams, RasterParams, SpiralParams, DEFAULT_ANGLES_PER_TURN, DEFAULT_STEP};
 use std::io::IsTerminal;
 use std::path::{Path as FsPath, PathBuf};
 
@@ -74,8 +74,12 @@ pub struct RasterArgs {
     pub mesh: PathBuf,
     #[command(flatten)]
     pub edge: EdgeArgs,
-    /// Spacing between passes along the surface, mm (the paper's probe: 29.4).
-    #[arg(long, value_name = "MM", allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "MM",
+        allow_negative_numbers = true,
+        help = format!("Spacing between passes along the surface, mm (the paper's probe: {DEFAULT_STEP})")
+    )]
     pub step: f64,
     /// Distance of the first pass from the edge, mm [default: step/2].
     #[arg(long, value_name = "MM", allow_negative_numbers = true)]
@@ -201,7 +205,7 @@ pub struct SpiralArgs {
     #[arg(long, value_name = "MM", default_value_t = 0.0, allow_negative_numbers = true)]
     pub start: f64,
     /// Cutting planes per turn.
-    #[arg(long, value_name = "N", default_value_t = 180)]
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_ANGLES_PER_TURN)]
     pub angles_per_turn: usize,
     #[command(flatten)]
     pub sample: SampleArgs,

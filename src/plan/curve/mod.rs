@@ -14,7 +14,7 @@
 //! the levelling of the pass between its points (facet sag) in `level.rs`.
 
 use super::error::positive;
-use super::resample::{default_max_gap, default_tolerance, resample, Resample};
+use super::resample::{default_max_gap, default_tolerance, resample, Resample, DEFAULT_MAX_GAP, DEFAULT_TOLERANCE};
 use super::{Mark, PlanError, Surface};
 use crate::mesh::boundary::Boundary;
 use crate::mesh::Part;
@@ -41,10 +41,19 @@ pub struct CurveParams {
     pub edge: usize,
     /// Surface distance from the edge, mm.
     pub distance: f64,
+    /// As [`RasterParams::max_gap`](super::RasterParams::max_gap).
     #[serde(default = "default_max_gap")]
     pub max_gap: f64,
+    /// As [`RasterParams::tolerance`](super::RasterParams::tolerance).
     #[serde(default = "default_tolerance")]
     pub tolerance: f64,
+}
+
+impl CurveParams {
+    /// A curve at `distance` from `edge` with the default sampling.
+    pub fn new(edge: usize, distance: f64) -> CurveParams {
+        CurveParams { edge, distance, max_gap: DEFAULT_MAX_GAP, tolerance: DEFAULT_TOLERANCE }
+    }
 }
 
 /// The curve at `distance` from edge `edge` of a part, as a one-pass path.

@@ -167,7 +167,23 @@ pub enum PathFileError {
     Ragged { pass: usize, segment: usize },
 }
 
+/// Errors reading a path file from disk; each names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum PathReadError {
+    #[error("{file}: cannot read: {source}")]
+    Io { file: String, source: std::io::Error },
+    #[error("{file}: {source}")]
+    Parse { file: String, source: PathFileError },
+}
+
 impl Path {
+    /// Reads and parses the path file `file`.
+    pub fn from_file(file: &std::path::Path) -> Result<Path, PathReadError> {
+        let name = || file.display().to_string();
+        let text = std::fs::read_to_string(file).map_err(|source| PathReadError::Io { file: name(), source })?;
+        Path::from_json(&text).map_err(|source| PathReadError::Parse { file: name(), source })
+    }
+
     /// Serialises to the `mft-path` JSON text.
     pub fn to_json(&self) -> String {
         serde_json::to_string(&self.to_json_value()).expect("path JSON is always serialisable")
@@ -255,6 +271,31 @@ mod tests {
         assert!(text.contains("\"format\":\"mft-path\""));
         assert!(text.contains("\"tangents\"") && text.contains("\"abc\""));
         assert_eq!(Path::from_json(&text).unwrap(), path);
+    }
+
+    #[test]
+    fn a_path_file_is_read_and_its_errors_name_it() {
+        let dir = std::env::temp_dir().join(format!("mft-path-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let good = dir.join("good.json");
+        let path = Path {
+            kind: PathKind::Point,
+            mesh: MeshRef { name: "plate".into(), triangles: 2 },
+            params: serde_json::json!({}),
+            passes: vec![Pass { kind: None, index: 0, segments: vec![Segment { points: vec![] }] }],
+            toolpath: None,
+        };
+        std::fs::write(&good, path.to_json()).unwrap();
+        assert_eq!(Path::from_file(&good).unwrap(), path);
+        let missing = dir.join("missing.json");
+        let e = Path::from_file(&missing).unwrap_err();
+        assert!(matches!(e, PathReadError::Io { .. }), "{e:?}");
+        assert!(e.to_string().starts_with(&format!("{}: cannot read: ", missing.display())), "{e}");
+        let bad = dir.join("bad.json");
+        std::fs::write(&bad, "nope").unwrap();
+        let e = Path::from_file(&bad).unwrap_err().to_string();
+        assert!(e.starts_with(&format!("{}: not a path file: ", bad.display())), "{e}");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

@@ -3,6 +3,7 @@
 //! controller simulator speaking the same XML.
 
 use clap::{Args, Parser, Subcommand};
+use mft::robot::cell::Cell;
 use mft_bridge::correction::CorrectionKind;
 use mft_bridge::motion::{Limits, StreamerConfig, Vec6};
 use mft_bridge::server::{Bridge, BridgeConfig};
@@ -151,14 +152,9 @@ struct Sim {
     axes: Vec6,
 }
 
-fn read_cell(file: &Option<PathBuf>) -> Result<mft::robot::cell::Cell, String> {
-    match file {
-        None => Ok(mft::robot::cell::Cell::default_cell()),
-        Some(f) => {
-            let text = std::fs::read_to_string(f).map_err(|e| format!("cell file {}: {e}", f.display()))?;
-            mft::robot::cell::Cell::from_json(&text, &f.display().to_string()).map_err(|e| e.to_string())
-        }
-    }
+/// The cell in `file`, or the built-in one.
+fn read_cell(file: Option<&std::path::Path>) -> Result<Cell, String> {
+    file.map_or_else(|| Ok(Cell::default_cell()), |f| Cell::from_file(f).map_err(|e| e.to_string()))
 }
 
 fn parse_six(s: &str) -> Result<Vec6, String> {
@@ -208,7 +204,7 @@ fn serve(a: Serve) -> Result<(), String> {
     cfg.rsi_timeout = Duration::from_millis(a.rsi_timeout_ms);
     cfg.rt_priority = (!a.no_realtime).then_some(70);
     cfg.correction = a.correction;
-    cfg.cell = read_cell(&a.cell)?;
+    cfg.cell = read_cell(a.cell.as_deref())?;
     cfg.max_message_bytes = a.max_message_mb.max(1) << 20;
     cfg.telemetry_hz = a.telemetry_hz;
     let rt = tokio::runtime::Builder::new_multi_thread()
@@ -243,7 +239,7 @@ fn run_sim(a: Sim) -> Result<(), String> {
     cfg.garbage_at = a.garbage_at;
     cfg.axes = a.axes;
     if a.akorr {
-        cfg.cell = Some(read_cell(&a.cell)?);
+        cfg.cell = Some(read_cell(a.cell.as_deref())?);
     }
     cfg.rt_priority = (!a.no_realtime).then_some(60);
     if !(0.0..=1.0).contains(&cfg.loss) {

@@ -29,15 +29,18 @@ pub struct Cell {
     pub note: Option<String>,
 }
 
-/// Errors reading a cell.
+/// Errors reading a cell. `origin` says where the cell came from: `cell
+/// file NAME` for a file, `cell` for one given in a request.
 #[derive(Debug, thiserror::Error)]
 pub enum CellError {
-    #[error("cell file {file}: {source}")]
-    Json { file: String, source: serde_json::Error },
-    #[error("cell file {file}: unknown robot {name:?} (known: {known})")]
-    UnknownRobot { file: String, name: String, known: String },
-    #[error("cell file {file}: {field} has a value that is not a finite number")]
-    NotFinite { file: String, field: &'static str },
+    #[error("{origin}: cannot read: {source}")]
+    Io { origin: String, source: std::io::Error },
+    #[error("{origin}: {source}")]
+    Json { origin: String, source: serde_json::Error },
+    #[error("{origin}: unknown robot {name:?} (known: {known})")]
+    UnknownRobot { origin: String, name: String, known: String },
+    #[error("{origin}: {field} has a value that is not a finite number")]
+    NotFinite { origin: String, field: &'static str },
 }
 
 /// The cell shipped as `cells/default.json`: the winglet upright in front
@@ -45,16 +48,32 @@ pub enum CellError {
 pub const DEFAULT_CELL: &str = include_str!("../../cells/default.json");
 
 impl Cell {
-    /// Parses a cell; `file` names it in error messages.
+    /// Reads and checks the cell file `file`; errors name it.
+    pub fn from_file(file: &std::path::Path) -> Result<Cell, CellError> {
+        let name = file.display().to_string();
+        let text = std::fs::read_to_string(file)
+            .map_err(|source| CellError::Io { origin: format!("cell file {name}"), source })?;
+        Cell::from_json(&text, &name)
+    }
+
+    /// Parses and checks a cell; `file` names it in error messages.
     pub fn from_json(text: &str, file: &str) -> Result<Cell, CellError> {
-        let cell: Cell = serde_json::from_str(text).map_err(|source| CellError::Json { file: file.into(), source })?;
-        for (field, f) in [("base", &cell.base), ("part", &cell.part), ("tool", &cell.tool)] {
+        let origin = format!("cell file {file}");
+        let cell: Cell =
+            serde_json::from_str(text).map_err(|source| CellError::Json { origin: origin.clone(), source })?;
+        cell.validate(&origin)?;
+        Ok(cell)
+    }
+
+    /// Checks that the frames are finite and the robot is one we know;
+    /// `origin` begins the error message.
+    pub fn validate(&self, origin: &str) -> Result<(), CellError> {
+        for (field, f) in [("base", &self.base), ("part", &self.part), ("tool", &self.tool)] {
             if f.iter().any(|x| !x.is_finite()) {
-                return Err(CellError::NotFinite { file: file.into(), field });
+                return Err(CellError::NotFinite { origin: origin.into(), field });
             }
         }
-        cell.robot_model(file)?;
-        Ok(cell)
+        self.robot_model(origin).map(|_| ())
     }
 
     /// The built-in default cell.
@@ -62,10 +81,10 @@ impl Cell {
         Cell::from_json(DEFAULT_CELL, "cells/default.json").expect("the shipped default cell is valid")
     }
 
-    /// The robot model named by the cell.
-    pub fn robot_model(&self, file: &str) -> Result<Robot, CellError> {
+    /// The robot model named by the cell; `origin` begins the error message.
+    pub fn robot_model(&self, origin: &str) -> Result<Robot, CellError> {
         robot_by_name(&self.robot).ok_or_else(|| CellError::UnknownRobot {
-            file: file.into(),
+            origin: origin.into(),
             name: self.robot.clone(),
             known: KNOWN_ROBOTS.join(", "),
         })
@@ -103,6 +122,34 @@ mod tests {
         let text = r#"{"robot":"KR1000 titan","part":[0,0,0,0,0,0],"tool":[0,0,100,0,0,0]}"#;
         let e = Cell::from_json(text, "x.json").unwrap_err().to_string();
         assert!(e.contains("KR1000 titan") && e.contains("KR16 L6-2") && e.contains("x.json"), "{e}");
+    }
+
+    #[test]
+    fn a_cell_file_is_read_and_its_errors_name_it() {
+        let dir = std::env::temp_dir().join(format!("mft-cell-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let good = dir.join("good.json");
+        std::fs::write(&good, DEFAULT_CELL).unwrap();
+        assert_eq!(Cell::from_file(&good).unwrap(), Cell::default_cell());
+        let missing = dir.join("missing.json");
+        let e = Cell::from_file(&missing).unwrap_err();
+        assert!(matches!(e, CellError::Io { .. }), "{e:?}");
+        let e = e.to_string();
+        assert!(e.starts_with(&format!("cell file {}: cannot read: ", missing.display())), "{e}");
+        let bad = dir.join("bad.json");
+        std::fs::write(&bad, r#"{"robot":"KR16 L6-2","part":[0,0,0,0,0,0]}"#).unwrap();
+        let e = Cell::from_file(&bad).unwrap_err().to_string();
+        assert!(e.starts_with(&format!("cell file {}: ", bad.display())) && e.contains("tool"), "{e}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn validate_refuses_frames_that_are_not_finite() {
+        let mut cell = Cell::default_cell();
+        assert!(cell.validate("cell").is_ok());
+        cell.tool[2] = f64::NAN;
+        let e = cell.validate("cell").unwrap_err().to_string();
+        assert_eq!(e, "cell: tool has a value that is not a finite number");
     }
 
     #[test]

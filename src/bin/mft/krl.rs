@@ -84,8 +84,7 @@ pub struct RobotArgs {
 }
 
 pub fn run(a: &KrlArgs) -> Result<(), String> {
-    let text = std::fs::read_to_string(&a.path).map_err(|e| format!("{}: {e}", a.path.display()))?;
-    let path = Path::from_json(&text).map_err(|e| format!("{}: {e}", a.path.display()))?;
+    let path = Path::from_file(&a.path).map_err(|e| e.to_string())?;
     if path.points().next().is_none() {
         return Err(format!("{}: the path has no points", a.path.display()));
     }
@@ -142,10 +141,7 @@ pub fn write_program(
     out: &FsPath,
 ) -> Result<String, String> {
     let cell = match &a.cell {
-        Some(f) => {
-            let t = std::fs::read_to_string(f).map_err(|e| format!("{}: {e}", f.display()))?;
-            Cell::from_json(&t, &f.display().to_string()).map_err(|e| e.to_string())?
-        }
+        Some(f) => Cell::from_file(f).map_err(|e| e.to_string())?,
         None => Cell::default_cell(),
     };
     let (motion, config, opts) = options;

@@ -30,13 +30,7 @@ pub struct RenderArgs {
 
 pub fn run(args: &RenderArgs) -> Result<(), String> {
     let part = load_file(&args.mesh, &args.load.options()?).map_err(|e| e.to_string())?;
-    let path = match &args.path {
-        Some(p) => {
-            let text = std::fs::read_to_string(p).map_err(|e| format!("{}: cannot read: {e}", p.display()))?;
-            Some(Path::from_json(&text).map_err(|e| format!("{}: {e}", p.display()))?)
-        }
-        None => None,
-    };
+    let path = args.path.as_deref().map(Path::from_file).transpose().map_err(|e| e.to_string())?;
     let svg = render(&part, path.as_ref(), args.width.max(100));
     crate::output::write_atomically(&args.output, svg.as_bytes())
 }

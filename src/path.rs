@@ -54,6 +54,18 @@ pub enum PathKind {
     Spiral,
 }
 
+impl PathKind {
+    /// The kind as the path file writes it: `"raster"`, `"curve"`, `"point"` or `"spiral"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            PathKind::Raster => "raster",
+            PathKind::Curve => "curve",
+            PathKind::Point => "point",
+            PathKind::Spiral => "spiral",
+        }
+    }
+}
+
 /// Whether a pose is on the surface (scan) or a connecting move (link).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -271,6 +283,13 @@ mod tests {
         assert!(text.contains("\"format\":\"mft-path\""));
         assert!(text.contains("\"tangents\"") && text.contains("\"abc\""));
         assert_eq!(Path::from_json(&text).unwrap(), path);
+    }
+
+    #[test]
+    fn kind_names_are_the_written_kinds() {
+        for k in [PathKind::Raster, PathKind::Curve, PathKind::Point, PathKind::Spiral] {
+            assert_eq!(serde_json::to_value(k).unwrap(), k.name());
+        }
     }
 
     #[test]

@@ -125,23 +125,22 @@ impl Planner {
     }
 
     /// Plans a path of `kind` ("raster", "curve", "point", "spiral") with
-    /// the planner's parameter struct given as a JS object. `progress`, if
-    /// given, is called as `progress(fraction, stage)`. Returns the path
-    /// JSON text (`mft-path` version 1).
+    /// the planner's parameter struct given as a JS object (the
+    /// `mft::plan::PlanRequest` of that kind, without its `kind` field).
+    /// `progress`, if given, is called as `progress(fraction, stage)`.
+    /// Returns the path JSON text (`mft-path` version 1).
     pub fn plan(&mut self, kind: &str, params: JsValue, progress: Option<Function>) -> Result<String, JsError> {
         let part = self.part.as_ref().ok_or_else(|| JsError::new("no mesh loaded: load a mesh before planning"))?;
         let params: serde_json::Value =
             serde_wasm_bindgen::from_value(params).map_err(|e| JsError::new(&format!("{kind} parameters: {e}")))?;
-        let report = |fraction: f64, stage: &str| {
+        let request = kernels::plan_request(kind, params).map_err(|e| JsError::new(&e))?;
+        let mut report = |fraction: f64, stage: &str| {
             if let Some(f) = &progress {
                 let _ = f.call2(&JsValue::NULL, &JsValue::from_f64(fraction), &JsValue::from_str(stage));
             }
         };
-        report(0.0, &format!("planning {kind}"));
-        let path = kernels::plan(part, kind, params, &report).map_err(|e| JsError::new(&e))?;
-        let json = path.to_json();
-        report(1.0, "done");
-        Ok(json)
+        let path = crate::plan::plan(part, &request, &mut report).map_err(|e| JsError::new(&e.to_string()))?;
+        Ok(path.to_json())
     }
 
     /// Like the free `exportKrl`, with links checked against the loaded part
@@ -348,10 +347,9 @@ mod kernels {
     use crate::export::csv::write_csv;
     use crate::export::krl::{validate_name, write_krl, KrlOptions};
     use crate::mesh::Mesh;
-    use crate::mesh::Part;
     use crate::motion::MotionParams;
-    use crate::path::Path;
-    use crate::plan;
+    use crate::path::{Path, PathKind};
+    use crate::plan::PlanRequest;
     use crate::robot::cell::Cell;
     use crate::robot::config::ConfigParams;
     use crate::robot::plan_program;
@@ -360,25 +358,14 @@ mod kernels {
     pub const PRESENT: &[(&str, bool)] =
         &[("load", true), ("raster", true), ("curve", true), ("point", true), ("spiral", true), ("krl", true)];
 
-    /// The planner's parameter struct from the page's JSON, as the CLI reads it.
-    fn params<T: serde::de::DeserializeOwned>(kind: &str, v: serde_json::Value) -> Result<T, String> {
-        serde_json::from_value(v).map_err(|e| format!("{kind} parameters: {e}"))
-    }
-
-    /// Runs the planner of `kind`. A raster tells `progress` after each
-    /// pass; the single-curve planners (curve, point, spiral) are told only
-    /// where they start and end.
-    pub fn plan(part: &Part, kind: &str, v: serde_json::Value, progress: &dyn Fn(f64, &str)) -> Result<Path, String> {
-        let planned = match kind {
-            "raster" => plan::raster_with_progress(part, &params(kind, v)?, &mut |f, stage| progress(f, stage)),
-            "curve" => plan::curve(part, &params(kind, v)?),
-            "point" => plan::point(part, &params(kind, v)?),
-            "spiral" => plan::spiral(part, &params(kind, v)?),
-            other => {
-                return Err(format!("path kind: unknown kind {other:?} (expected raster, curve, point or spiral)"))
-            }
+    /// The request of the page's `kind` and parameters (a JSON object).
+    pub fn plan_request(kind: &str, params: serde_json::Value) -> Result<PlanRequest, String> {
+        let kind: PathKind = serde_json::from_value(kind.into()).map_err(|e| format!("path kind: {e}"))?;
+        let serde_json::Value::Object(mut fields) = params else {
+            return Err(format!("{} parameters: expected an object", kind.name()));
         };
-        planned.map_err(|e| e.to_string())
+        fields.insert("kind".into(), kind.name().into());
+        serde_json::from_value(fields.into()).map_err(|e| format!("{} parameters: {e}", kind.name()))
     }
 
     /// A KUKA program as text files, with what the page shows about it.

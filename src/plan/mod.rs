@@ -4,6 +4,8 @@
 //! Everything is built on [`walk`]: a plane cut followed triangle to
 //! triangle through the half-edge adjacency. Curves are offsets of a
 //! reference by walks perpendicular to it; rasters repeat the offset.
+//! [`PlanRequest`] names one of the planners with its parameters, and
+//! [`plan`] runs it.
 
 pub mod curve;
 mod error;
@@ -12,6 +14,7 @@ pub mod measure;
 pub mod metrics;
 pub mod point;
 pub mod raster;
+mod request;
 pub mod resample;
 pub mod spiral;
 pub mod walk;
@@ -20,6 +23,7 @@ pub use curve::{curve, CurveParams};
 pub use error::PlanError;
 pub use point::{point, PointParams};
 pub use raster::{raster, raster_with_progress, RasterParams, DEFAULT_STEP};
+pub use request::{plan, PlanRequest};
 pub use resample::{DEFAULT_MAX_GAP, DEFAULT_TOLERANCE};
 pub use spiral::{spiral, Centre, SpiralParams, DEFAULT_ANGLES_PER_TURN};
 

@@ -7,12 +7,29 @@ use crate::plan_args::{edge_by_point, EdgeArgs, OutputArgs, SampleArgs};
 use clap::Args;
 use mft::mesh::{load_file, Part};
 use mft::path::Path;
-use mft::plan::{Centre, CurveParams, PointParams, RasterParams, SpiralParams, DEFAULT_ANGLES_PER_TURN, DEFAULT_STEP};
+use mft::plan::{
+    Centre, CurveParams, PlanRequest, PointParams, RasterParams, SpiralParams, DEFAULT_ANGLES_PER_TURN, DEFAULT_STEP,
+};
 use std::io::IsTerminal;
 use std::path::{Path as FsPath, PathBuf};
 
 fn load(mesh: &FsPath, load: &LoadArgs) -> Result<Part, String> {
     load_file(mesh, &load.options()?).map_err(|e| e.to_string())
+}
+
+/// Plans `request` on `part`, telling its progress on the terminal's last
+/// line (cleared when done) when stderr is a terminal.
+fn plan(part: &Part, request: &PlanRequest) -> Result<Path, String> {
+    let terminal = std::io::stderr().is_terminal();
+    let planned = mft::plan::plan(part, request, &mut |f, stage| {
+        if terminal {
+            eprint!("\r{stage} ({:.0}%)   ", 100.0 * f);
+        }
+    });
+    if terminal {
+        eprint!("\r{:40}\r", "");
+    }
+    planned.map_err(|e| e.to_string())
 }
 
 /// Writes the path file, then the robot program when `--krl DIR` asks for one.
@@ -63,7 +80,7 @@ pub fn curve(a: &CurveArgs) -> Result<(), String> {
         max_gap: a.sample.max_gap,
         tolerance: a.sample.tolerance,
     };
-    let path = mft::plan::curve(&part, &params).map_err(|e| e.to_string())?;
+    let path = plan(&part, &PlanRequest::Curve(params))?;
     finish(&part, &path, &a.output, a.krl.as_deref(), &a.robot)
 }
 
@@ -119,17 +136,7 @@ pub fn raster(a: &RasterArgs) -> Result<(), String> {
         closing: !a.no_closing,
         fill_holes: !a.no_fill,
     };
-    let path = if std::io::stderr().is_terminal() {
-        // Progress on one line of the terminal, cleared when done.
-        let shown = mft::plan::raster_with_progress(&part, &params, &mut |f, stage| {
-            eprint!("\rplanning: {stage} ({:.0}%)   ", 100.0 * f);
-        });
-        eprint!("\r{:40}\r", "");
-        shown
-    } else {
-        mft::plan::raster(&part, &params)
-    }
-    .map_err(|e| e.to_string())?;
+    let path = plan(&part, &PlanRequest::Raster(params))?;
     finish(&part, &path, &a.output, a.krl.as_deref(), &a.robot)
 }
 
@@ -172,7 +179,7 @@ pub fn point(a: &PointArgs) -> Result<(), String> {
     let part = load(&a.mesh, &a.load)?;
     let (edge_a, d1) = edge_distance(&part, &a.from[0])?;
     let (edge_b, d2) = edge_distance(&part, &a.from[1])?;
-    let path = mft::plan::point(&part, &PointParams { edge_a, d1, edge_b, d2 }).map_err(|e| e.to_string())?;
+    let path = plan(&part, &PlanRequest::Point(PointParams { edge_a, d1, edge_b, d2 }))?;
     if a.output.output.is_some() {
         if let Some(q) = path.points().next() {
             eprintln!("point ({:.4}, {:.4}, {:.4}) on triangle {}", q.p.x, q.p.y, q.p.z, q.face);
@@ -235,6 +242,6 @@ pub fn spiral(a: &SpiralArgs) -> Result<(), String> {
         max_gap: a.sample.max_gap,
         tolerance: a.sample.tolerance,
     };
-    let path = mft::plan::spiral(&part, &params).map_err(|e| e.to_string())?;
+    let path = plan(&part, &PlanRequest::Spiral(params))?;
     finish(&part, &path, &a.output, a.krl.as_deref(), &a.robot)
 }

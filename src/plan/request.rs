@@ -1,0 +1,187 @@
+//! One request for any of the four planners (raster, curve, point and
+//! spiral: paper Figs. 8, 6–7, 9a and 9b), as the CLI, the page and the
+//! tests send it, and [`plan`], which runs the planner it names.
+
+use super::{
+    curve, point, raster_with_progress, spiral, CurveParams, PlanError, PointParams, RasterParams, SpiralParams,
+};
+use crate::mesh::Part;
+use crate::path::{Path, PathKind};
+use serde::{Deserialize, Serialize};
+
+/// A planning request: one planner's parameter struct, tagged with its
+/// kind. In JSON the tag sits beside the parameters:
+/// `{"kind": "raster", "edge": 1, "step": 29.4}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum PlanRequest {
+    Raster(RasterParams),
+    Curve(CurveParams),
+    Point(PointParams),
+    Spiral(SpiralParams),
+}
+
+impl PlanRequest {
+    /// The kind of path the request makes.
+    pub fn kind(&self) -> PathKind {
+        match self {
+            PlanRequest::Raster(_) => PathKind::Raster,
+            PlanRequest::Curve(_) => PathKind::Curve,
+            PlanRequest::Point(_) => PathKind::Point,
+            PlanRequest::Spiral(_) => PathKind::Spiral,
+        }
+    }
+}
+
+/// Plans the path `request` asks for on `part`: the same path, to the byte
+/// of its JSON, as the planner's own function ([`raster`](super::raster),
+/// [`curve`], [`point`], [`spiral`]) returns.
+///
+/// `progress(fraction, stage)` is told at the start (`0`, `"planning
+/// raster"`), after each regular pass of a raster (as in
+/// [`raster_with_progress`]) and at the end (`1`, `"done"`); it is not told
+/// the end when planning fails.
+///
+/// ```
+/// use glam::DVec3;
+/// use mft::mesh::{from_raw, import::RawMesh, LoadOptions};
+/// use mft::plan::{plan, PlanRequest};
+///
+/// // A 100 x 60 mm plate in z = 0 of 10 x 6 squares.
+/// let mut positions = Vec::new();
+/// for j in 0..=6 {
+///     for i in 0..=10 {
+///         positions.push(DVec3::new(10.0 * i as f64, 10.0 * j as f64, 0.0));
+///     }
+/// }
+/// let mut triangles = Vec::new();
+/// for j in 0..6u32 {
+///     for i in 0..10u32 {
+///         let a = j * 11 + i;
+///         triangles.push([a, a + 1, a + 12]);
+///         triangles.push([a, a + 12, a + 11]);
+///     }
+/// }
+/// let part = from_raw(&RawMesh { positions, triangles }, "plate", &LoadOptions::default()).unwrap();
+/// // The edge along y = 0, whichever number the corner finder gave it.
+/// let edge = part.boundary.edges.iter().find(|e| e.start.y == 0.0 && e.end.y == 0.0).unwrap().id;
+/// let request: PlanRequest =
+///     serde_json::from_str(&format!(r#"{{"kind": "curve", "edge": {edge}, "distance": 25}}"#)).unwrap();
+/// let mut stages = Vec::new();
+/// let path = plan(&part, &request, &mut |f, stage| stages.push(format!("{f} {stage}"))).unwrap();
+/// assert_eq!(stages, ["0 planning curve", "1 done"]);
+/// assert!(path.points().all(|q| (q.p.y - 25.0).abs() < 1e-9));
+/// ```
+pub fn plan(part: &Part, request: &PlanRequest, progress: &mut dyn FnMut(f64, &str)) -> Result<Path, PlanError> {
+    progress(0.0, &format!("planning {}", request.kind().name()));
+    let path = match request {
+        PlanRequest::Raster(p) => raster_with_progress(part, p, progress),
+        PlanRequest::Curve(p) => curve(part, p),
+        PlanRequest::Point(p) => point(part, p),
+        PlanRequest::Spiral(p) => spiral(part, p),
+    }?;
+    progress(1.0, "done");
+    Ok(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::{from_raw, import::RawMesh, LoadOptions};
+    use crate::plan::{raster, Centre};
+    use glam::DVec3;
+
+    /// A 200 x 120 mm plate in z = 0 of 10 mm squares, and the id of its
+    /// edge along y = 0 and of the edge along x = 0.
+    fn plate() -> (Part, usize, usize) {
+        let mut positions = Vec::new();
+        for j in 0..=12 {
+            for i in 0..=20 {
+                positions.push(DVec3::new(10.0 * i as f64, 10.0 * j as f64, 0.0));
+            }
+        }
+        let mut triangles = Vec::new();
+        for j in 0..12u32 {
+            for i in 0..20u32 {
+                let a = j * 21 + i;
+                triangles.push([a, a + 1, a + 22]);
+                triangles.push([a, a + 22, a + 21]);
+            }
+        }
+        let part = from_raw(&RawMesh { positions, triangles }, "plate", &LoadOptions::default()).unwrap();
+        let id = |f: &dyn Fn(DVec3) -> bool| part.boundary.edges.iter().find(|e| f(e.start) && f(e.end)).unwrap().id;
+        let (bottom, left) = (id(&|p| p.y == 0.0), id(&|p| p.x == 0.0));
+        (part, bottom, left)
+    }
+
+    fn request(json: &str) -> PlanRequest {
+        serde_json::from_str(json).unwrap_or_else(|e| panic!("{json}: {e}"))
+    }
+
+    #[test]
+    fn the_tag_names_the_planner_and_the_rest_are_its_parameters() {
+        let r = request(r#"{"kind":"raster","edge":2,"step":20,"max_gap":3}"#);
+        let want = RasterParams { max_gap: 3.0, ..RasterParams::new(2, 20.0) };
+        assert_eq!(r, PlanRequest::Raster(want));
+        assert_eq!(r.kind(), PathKind::Raster);
+        let back: serde_json::Value = serde_json::to_value(&r).unwrap();
+        assert_eq!(back["kind"], "raster");
+        assert_eq!(request(&back.to_string()), r);
+        let s = request(r#"{"kind":"spiral","centre":{"hole":1},"pitch":10}"#);
+        assert_eq!(s, PlanRequest::Spiral(SpiralParams::new(Centre::Hole(1), 10.0)));
+        let e = serde_json::from_str::<PlanRequest>(r#"{"kind":"zigzag"}"#).unwrap_err().to_string();
+        assert!(e.contains("zigzag") && e.contains("raster"), "{e}");
+        let e = serde_json::from_str::<PlanRequest>(r#"{"kind":"raster","edge":1}"#).unwrap_err().to_string();
+        assert!(e.contains("step"), "{e}");
+    }
+
+    #[test]
+    fn each_kind_plans_the_same_path_as_its_planner() {
+        let (part, bottom, left) = plate();
+        let requests = [
+            PlanRequest::Raster(RasterParams::new(bottom, 30.0)),
+            PlanRequest::Curve(CurveParams::new(bottom, 45.0)),
+            PlanRequest::Point(PointParams { edge_a: bottom, d1: 40.0, edge_b: left, d2: 70.0 }),
+            PlanRequest::Spiral(SpiralParams::new(Centre::Point([100.0, 60.0, 0.0]), 15.0)),
+        ];
+        for r in &requests {
+            let direct = match r {
+                PlanRequest::Raster(p) => raster(&part, p),
+                PlanRequest::Curve(p) => curve(&part, p),
+                PlanRequest::Point(p) => point(&part, p),
+                PlanRequest::Spiral(p) => spiral(&part, p),
+            }
+            .unwrap();
+            let planned = plan(&part, r, &mut |_, _| {}).unwrap();
+            assert_eq!(planned.kind, r.kind());
+            assert_eq!(planned.to_json(), direct.to_json(), "{:?}", r.kind());
+        }
+        let q = plan(&part, &requests[2], &mut |_, _| {}).unwrap().points().next().unwrap().p;
+        assert!((q - DVec3::new(70.0, 40.0, 0.0)).length() < 1e-6, "{q}");
+    }
+
+    #[test]
+    fn a_raster_tells_each_pass_between_start_and_end() {
+        let (part, bottom, _) = plate();
+        let mut calls: Vec<(f64, String)> = Vec::new();
+        let path =
+            plan(&part, &PlanRequest::Raster(RasterParams::new(bottom, 30.0)), &mut |f, s| calls.push((f, s.into())))
+                .unwrap();
+        let regular = path.passes.iter().filter(|p| p.kind == Some(crate::path::PassKind::Regular)).count();
+        assert_eq!(calls.len(), regular + 2, "{calls:?}");
+        assert_eq!(calls[0], (0.0, "planning raster".to_string()));
+        assert_eq!(calls[1].1, "pass 1");
+        assert_eq!(calls.last().unwrap(), &(1.0, "done".to_string()));
+        assert!(calls.windows(2).all(|w| w[1].0 > w[0].0), "{calls:?}");
+    }
+
+    #[test]
+    fn a_failed_plan_is_not_told_done() {
+        let (part, _, _) = plate();
+        let mut stages = Vec::new();
+        let e = plan(&part, &PlanRequest::Curve(CurveParams::new(99, 45.0)), &mut |_, s| stages.push(s.to_string()))
+            .unwrap_err();
+        assert!(matches!(e, PlanError::NoSuchEdge { id: 99, .. }), "{e}");
+        assert_eq!(stages, ["planning curve"]);
+    }
+}

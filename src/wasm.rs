@@ -8,6 +8,7 @@
 
 use crate::mesh::{load_bytes, LoadOptions, Part};
 use crate::path::Path;
+use crate::robot::{program, ProgramRequest};
 use js_sys::{Array, Float32Array, Function, Object, Reflect, Uint32Array};
 use wasm_bindgen::prelude::*;
 
@@ -38,9 +39,9 @@ pub fn capabilities() -> JsValue {
 
 /// The KUKA program of a path given as its JSON text, as `mft krl` writes
 /// it: `{ name, src, dat, files: [{name, text}], csv, pathJson, cycleTime,
-/// status, poses, warnings }`. `params` is `{ motion, config, krl, cell }` with
-/// the library's `MotionParams`, `ConfigParams`, `KrlOptions` and a cell
-/// description (each optional; missing fields take the CLI's defaults).
+/// status, poses, warnings }`. `params` is the library's
+/// `mft::robot::ProgramRequest` `{ motion, config, krl, cell }` (each
+/// optional; missing fields take the defaults the CLI has too).
 /// Links are planned without the mesh (`mft krl` without `--mesh`);
 /// `Planner.exportKrl` uses the loaded part.
 #[wasm_bindgen(js_name = exportKrl)]
@@ -50,34 +51,35 @@ pub fn export_krl(path_json: &str, params: JsValue) -> Result<JsValue, JsError> 
 
 fn krl_view(path_json: &str, params: JsValue, mesh: Option<&crate::mesh::Mesh>) -> Result<JsValue, JsError> {
     let path = Path::from_json(path_json).map_err(|e| JsError::new(&format!("path JSON: {e}")))?;
-    let params: serde_json::Value = if params.is_undefined() || params.is_null() {
-        serde_json::Value::Object(Default::default())
+    let request: ProgramRequest = if params.is_undefined() || params.is_null() {
+        ProgramRequest::default()
     } else {
         serde_wasm_bindgen::from_value(params).map_err(|e| JsError::new(&format!("KRL parameters: {e}")))?
     };
-    let k = kernels::krl(&path, mesh, params).map_err(|e| JsError::new(&e))?;
+    let p = program(&path, mesh, &request).map_err(|e| JsError::new(&e.to_string()))?;
     let o = Object::new();
-    set(&o, "name", &JsValue::from_str(&k.name));
-    let find = |ext: &str| k.files.iter().find(|(n, _)| *n == format!("{}.{ext}", k.name)).map(|(_, t)| t.as_str());
+    set(&o, "name", &JsValue::from_str(&p.name));
+    let find = |ext: &str| p.files.iter().find(|f| f.name == format!("{}.{ext}", p.name)).map(|f| f.text.as_str());
     set(&o, "src", &JsValue::from_str(find("src").unwrap_or_default()));
     set(&o, "dat", &JsValue::from_str(find("dat").unwrap_or_default()));
-    let files: Array = k
+    let files: Array = p
         .files
         .iter()
-        .map(|(n, t)| {
+        .map(|file| {
             let f = Object::new();
-            set(&f, "name", &JsValue::from_str(n));
-            set(&f, "text", &JsValue::from_str(t));
+            set(&f, "name", &JsValue::from_str(&file.name));
+            set(&f, "text", &JsValue::from_str(&file.text));
             JsValue::from(f)
         })
         .collect();
     set(&o, "files", &files);
-    set(&o, "csv", &JsValue::from_str(&k.csv));
-    set(&o, "pathJson", &JsValue::from_str(&k.linked_json));
-    set(&o, "cycleTime", &JsValue::from_f64(k.cycle_time));
-    set(&o, "status", &JsValue::from_f64(k.status as f64));
-    set(&o, "poses", &JsValue::from_f64(k.poses as f64));
-    set(&o, "warnings", &strings(&k.warnings));
+    set(&o, "csv", &JsValue::from_str(&p.csv));
+    set(&o, "pathJson", &JsValue::from_str(&p.linked.to_json()));
+    set(&o, "cycleTime", &JsValue::from_f64(p.solved.cycle_time));
+    set(&o, "status", &JsValue::from_f64(f64::from(p.solved.status)));
+    set(&o, "poses", &JsValue::from_f64(p.solved.poses.len() as f64));
+    let warnings: Vec<String> = p.warnings.iter().map(ToString::to_string).collect();
+    set(&o, "warnings", &strings(&warnings));
     Ok(o.into())
 }
 
@@ -339,20 +341,13 @@ mod pick {
     }
 }
 
-/// The library kernels this surface calls, with the page's JSON read into
-/// the same parameter structs the CLI fills. (While a kernel was missing
-/// from the library, its entry in `PRESENT` was false and calling it threw
+/// Which library kernels this surface has, and the page's planning request
+/// read into the library's `PlanRequest`. (While a kernel was missing from
+/// the library, its entry in `PRESENT` was false and calling it threw
 /// "... is not available in this build".)
 mod kernels {
-    use crate::export::csv::write_csv;
-    use crate::export::krl::{validate_name, write_krl, KrlOptions};
-    use crate::mesh::Mesh;
-    use crate::motion::MotionParams;
-    use crate::path::{Path, PathKind};
+    use crate::path::PathKind;
     use crate::plan::PlanRequest;
-    use crate::robot::cell::Cell;
-    use crate::robot::config::ConfigParams;
-    use crate::robot::plan_program;
 
     /// Kernel names and whether this build has them (for `capabilities()`).
     pub const PRESENT: &[(&str, bool)] =
@@ -366,68 +361,5 @@ mod kernels {
         };
         fields.insert("kind".into(), kind.name().into());
         serde_json::from_value(fields.into()).map_err(|e| format!("{} parameters: {e}", kind.name()))
-    }
-
-    /// A KUKA program as text files, with what the page shows about it.
-    pub struct Krl {
-        pub name: String,
-        pub files: Vec<(String, String)>,
-        pub csv: String,
-        pub linked_json: String,
-        pub cycle_time: f64,
-        pub status: u8,
-        pub poses: usize,
-        pub warnings: Vec<String>,
-    }
-
-    /// `mft krl`'s options, as one request.
-    #[derive(serde::Deserialize, Default)]
-    #[serde(default, deny_unknown_fields)]
-    struct KrlRequest {
-        motion: MotionParams,
-        config: ConfigParams,
-        krl: KrlOptions,
-        cell: Option<serde_json::Value>,
-    }
-
-    /// Links, times and solves `path` for the cell's robot and writes KRL,
-    /// the same steps as `mft krl` (src/bin/mft/krl.rs).
-    pub fn krl(path: &Path, mesh: Option<&Mesh>, v: serde_json::Value) -> Result<Krl, String> {
-        let req: KrlRequest = serde_json::from_value(v).map_err(|e| format!("KRL parameters: {e}"))?;
-        if path.points().next().is_none() {
-            return Err("the path has no points".into());
-        }
-        validate_name(&req.krl.name).map_err(|e| e.to_string())?;
-        let cell = match &req.cell {
-            Some(c) => Cell::from_json(&c.to_string(), "cell").map_err(|e| e.to_string())?,
-            None => Cell::default_cell(),
-        };
-        let program = plan_program(path, mesh, &cell, &req.motion, &req.config).map_err(|e| e.to_string())?;
-        let files =
-            write_krl(&program, &req.krl).map_err(|e| e.to_string())?.into_iter().map(|f| (f.name, f.text)).collect();
-        let linked = Path { toolpath: Some(program.toolpath()), ..path.clone() };
-        let mut warnings: Vec<String> = program
-            .jumps
-            .iter()
-            .map(|j| format!("A{} steps {:.1}° into pose {}", j.axis + 1, j.step, j.index))
-            .collect();
-        warnings.extend(program.axis_overspeed.iter().map(|j| {
-            format!(
-                "A{} would need {:.0}°/s into pose {} (the controller will slow down there)",
-                j.axis + 1,
-                j.step,
-                j.index
-            )
-        }));
-        Ok(Krl {
-            name: req.krl.name.clone(),
-            files,
-            csv: write_csv(&program),
-            linked_json: linked.to_json(),
-            cycle_time: program.cycle_time,
-            status: program.status,
-            poses: program.poses.len(),
-            warnings,
-        })
     }
 }

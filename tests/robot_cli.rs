@@ -165,3 +165,24 @@ fn a_planner_refuses_bad_robot_options_before_writing_its_path_file() {
     }
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn a_planner_refuses_a_bad_cell_or_configuration_before_writing_its_path_file() {
+    let d = scratch("early-cell");
+    std::fs::write(d.join("cell.json"), cell("KR 5 sixx", 900.0)).unwrap();
+    let mesh = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes/plate_holes.stl");
+    let cases: [(&[&str], &str); 3] = [
+        (&["--cell", "missing.json"], "cell file missing.json: cannot read"),
+        (&["--cell", "cell.json"], "cell file cell.json: unknown robot \"KR 5 sixx\""),
+        (&["--singularity-margin", "95"], "singularity_margin 95"),
+    ];
+    for (extra, needle) in cases {
+        let mut args = vec!["curve", mesh, "--edge", "1", "--distance", "50", "-o", "path.json", "--krl", "out"];
+        args.extend_from_slice(extra);
+        let (code, _, err) = run(&d, &args);
+        assert_eq!(code, 2, "{extra:?}: {err}");
+        assert!(err.contains(needle) && err.trim_end().lines().count() == 1, "{extra:?}: {err}");
+        assert!(!d.join("path.json").exists() && !d.join("out").exists(), "{extra:?}: nothing is written");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -27,6 +27,21 @@ impl Default for KrlOptions {
     }
 }
 
+impl KrlOptions {
+    /// Checks the name ([`validate_name`]), `max_lines` ≥ 1 and `cdis` a
+    /// finite distance ≥ 0.
+    pub fn validate(&self) -> Result<(), KrlError> {
+        validate_name(&self.name)?;
+        if self.max_lines == 0 {
+            return Err(KrlError::BadMaxLines);
+        }
+        if !(self.cdis.is_finite() && self.cdis >= 0.0) {
+            return Err(KrlError::BadCdis(self.cdis));
+        }
+        Ok(())
+    }
+}
+
 /// Longest KRL name.
 pub const MAX_NAME: usize = 24;
 
@@ -57,18 +72,12 @@ pub fn write_krl(program: &RobotProgram, opts: &KrlOptions) -> Result<Vec<KrlFil
     if program.poses.is_empty() {
         return Err(KrlError::Empty);
     }
-    if opts.max_lines == 0 {
-        return Err(KrlError::BadMaxLines);
-    }
-    if !(opts.cdis.is_finite() && opts.cdis >= 0.0) {
-        return Err(KrlError::BadCdis(opts.cdis));
-    }
+    opts.validate()?;
     let rest = &program.poses[1..];
     let chunks: Vec<&[ProgramPose]> =
         if rest.len() > opts.max_lines { rest.chunks(opts.max_lines).collect() } else { vec![rest] };
     let split = chunks.len() > 1;
     let module_name = |k: usize| format!("{}_{:02}", opts.name, k + 1);
-    validate_name(&opts.name)?;
     if split {
         validate_name(&module_name(chunks.len() - 1))?;
     }

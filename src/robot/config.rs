@@ -26,6 +26,19 @@ impl Default for ConfigParams {
     }
 }
 
+impl ConfigParams {
+    /// Checks the margin lies in [0, 90) degrees and a forced status is one of 0..7.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        if !(0.0..90.0).contains(&self.singularity_margin) {
+            return Err(ConfigError::BadMargin(self.singularity_margin));
+        }
+        match self.status {
+            Some(s) if s > 7 => Err(ConfigError::BadStatus(s)),
+            _ => Ok(()),
+        }
+    }
+}
+
 /// Joint values of every pose in one configuration.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Solution {
@@ -80,11 +93,8 @@ pub fn choose(robot: &Robot, flanges: &[DAffine3], params: &ConfigParams) -> Res
     if flanges.is_empty() {
         return Err(ConfigError::NoPoses);
     }
-    if !(0.0..90.0).contains(&params.singularity_margin) {
-        return Err(ConfigError::BadMargin(params.singularity_margin));
-    }
+    params.validate()?;
     let candidates: Vec<u8> = match params.status {
-        Some(s) if s > 7 => return Err(ConfigError::BadStatus(s)),
         Some(s) => vec![s],
         None => (0..8).collect(),
     };

@@ -1,10 +1,15 @@
 //! The robot side (§4): OPW kinematics of the paper's KUKA KR16 L6-2,
 //! one configuration for the whole task, the cell placing part and tool,
-//! and [`plan_program`], which turns a path into robot poses and joints.
+//! [`plan_program`], which turns a path into robot poses and joints, and
+//! [`program`], which makes the whole robot program of a
+//! [`ProgramRequest`].
 
 pub mod cell;
 pub mod config;
 pub mod kinematics;
+mod program;
+
+pub use program::{program, Program, ProgramRequest, Warning};
 
 use glam::{DAffine3, DMat3, DVec3};
 
@@ -65,6 +70,8 @@ pub enum ProgramError {
     Cell(#[from] CellError),
     #[error("{0}")]
     Config(ConfigError),
+    #[error(transparent)]
+    Krl(#[from] crate::export::krl::KrlError),
     /// A pose no configuration reaches, named by pass and point.
     #[error("{what} cannot be reached (best configuration S={status}): {why}; {hint}")]
     Unreachable { what: String, status: u8, why: String, hint: String },

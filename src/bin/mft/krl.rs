@@ -5,18 +5,14 @@
 
 use std::path::{Path as FsPath, PathBuf};
 
-use mft::mesh::Mesh;
-
-use mft::export::{
-    csv::write_csv,
-    krl::{write_krl, KrlOptions},
-};
+use mft::export::krl::KrlOptions;
 use mft::geom::frames::Twist;
-use mft::motion::MotionParams;
+use mft::mesh::Mesh;
+use mft::motion::{MotionError, MotionParams};
 use mft::path::Path;
 use mft::robot::cell::Cell;
 use mft::robot::config::ConfigParams;
-use mft::robot::plan_program;
+use mft::robot::{program, ProgramError, ProgramRequest, Warning};
 
 #[derive(clap::Args)]
 pub struct KrlArgs {
@@ -86,93 +82,88 @@ pub struct RobotArgs {
 pub fn run(a: &KrlArgs) -> Result<(), String> {
     let path = Path::from_file(&a.path).map_err(|e| e.to_string())?;
     if path.points().next().is_none() {
-        return Err(format!("{}: the path has no points", a.path.display()));
+        return Err(format!("{}: {}", a.path.display(), MotionError::EmptyPath));
     }
+    let request = program_request(&a.robot)?;
     let mesh = match &a.mesh {
         Some(f) => Some(mft::mesh::load_file(f, &a.load.options()?).map_err(|e| e.to_string())?.mesh),
         None => None,
     };
-    let options = robot_options(&a.robot)?;
-    println!("{}", write_program(&path, mesh.as_ref(), &a.robot, options, &a.out)?);
+    println!("{}", write_program(&path, mesh.as_ref(), &a.robot, &request, &a.out)?);
     Ok(())
 }
 
-/// The motion, configuration and KRL options the robot arguments ask for,
-/// checked (so a planner can refuse them before it writes anything).
-pub fn robot_options(a: &RobotArgs) -> Result<RobotOptions, String> {
+/// The robot program request the arguments ask for, its cell read and the
+/// whole checked (so a planner can refuse it before it writes anything).
+pub fn program_request(a: &RobotArgs) -> Result<ProgramRequest, String> {
     let d = MotionParams::default();
-    let motion = MotionParams {
-        standoff: a.standoff,
-        speed: a.speed,
-        accel: a.accel,
-        retract: a.retract,
-        smooth_normals: a.smooth_normals,
-        twist: match a.twist.as_deref() {
-            Some("travel") => Twist::Travel,
-            Some(_) => Twist::Minimal,
-            None => d.twist,
+    let request = ProgramRequest {
+        motion: MotionParams {
+            standoff: a.standoff,
+            speed: a.speed,
+            accel: a.accel,
+            retract: a.retract,
+            smooth_normals: a.smooth_normals,
+            twist: match a.twist.as_deref() {
+                Some("travel") => Twist::Travel,
+                Some(_) => Twist::Minimal,
+                None => d.twist,
+            },
+            ..d
         },
-        ..d
+        config: ConfigParams { singularity_margin: a.singularity_margin, ..ConfigParams::default() },
+        krl: KrlOptions { name: a.name.clone(), axes: a.axes, max_lines: a.max_lines, ..KrlOptions::default() },
+        cell: match &a.cell {
+            Some(f) => Cell::from_file(f).map_err(|e| e.to_string())?,
+            None => Cell::default_cell(),
+        },
     };
-    motion.validate().map_err(|e| match e {
+    request.validate().map_err(message)?;
+    Ok(request)
+}
+
+/// The error's one line, naming the flag where the CLI has one.
+fn message(e: ProgramError) -> String {
+    match e {
         // The motion fields the CLI sets have flags of the same names.
-        mft::motion::MotionError::BadParameter { name, value, what } => {
+        ProgramError::Motion(MotionError::BadParameter { name, value, what }) => {
             format!("--{}={value}: {what}", name.replace('_', "-"))
         }
         other => other.to_string(),
-    })?;
-    let config = ConfigParams { singularity_margin: a.singularity_margin, ..ConfigParams::default() };
-    let opts = KrlOptions { name: a.name.clone(), axes: a.axes, max_lines: a.max_lines, ..KrlOptions::default() };
-    mft::export::krl::validate_name(&opts.name).map_err(|e| e.to_string())?;
-    Ok((motion, config, opts))
+    }
 }
 
-/// What [`robot_options`] checks: motion, configuration and KRL options.
-pub type RobotOptions = (MotionParams, ConfigParams, KrlOptions);
-
-/// Plans the robot program for `path` with the checked `options` (and the
-/// cell and output choices of `a`), writes its files into `out`, prints
-/// warnings to stderr and returns a one-line summary.
+/// Makes the robot program of `path` for the checked `request`, writes its
+/// files (and the CSV and linked path when `a` asks for them) into `out`,
+/// prints the first warnings of each kind to stderr and returns a one-line
+/// summary.
 pub fn write_program(
     path: &Path,
     mesh: Option<&Mesh>,
     a: &RobotArgs,
-    options: RobotOptions,
+    request: &ProgramRequest,
     out: &FsPath,
 ) -> Result<String, String> {
-    let cell = match &a.cell {
-        Some(f) => Cell::from_file(f).map_err(|e| e.to_string())?,
-        None => Cell::default_cell(),
-    };
-    let (motion, config, opts) = options;
-    let program = plan_program(path, mesh, &cell, &motion, &config).map_err(|e| e.to_string())?;
-    let mut files: Vec<(String, String)> =
-        write_krl(&program, &opts).map_err(|e| e.to_string())?.into_iter().map(|f| (f.name, f.text)).collect();
+    let p = program(path, mesh, request).map_err(message)?;
+    let mut files: Vec<(String, String)> = p.files.into_iter().map(|f| (f.name, f.text)).collect();
     if a.csv {
-        files.push((format!("{}.csv", opts.name), write_csv(&program)));
+        files.push((format!("{}.csv", p.name), p.csv));
     }
     if a.json {
-        let linked = Path { toolpath: Some(program.toolpath()), ..path.clone() };
-        files.push((format!("{}.json", opts.name), linked.to_json()));
+        files.push((format!("{}.json", p.name), p.linked.to_json()));
     }
     write_atomically(out, &files)?;
-    for j in program.jumps.iter().take(5) {
-        eprintln!("mft: warning: A{} steps {:.1}° into pose {}", j.axis + 1, j.step, j.index);
-    }
-    for j in program.axis_overspeed.iter().take(5) {
-        eprintln!(
-            "mft: warning: A{} would need {:.0}°/s into pose {} (the controller will slow down there)",
-            j.axis + 1,
-            j.step,
-            j.index
-        );
+    let steps = p.warnings.iter().filter(|w| matches!(w, Warning::JointStep(_))).take(5);
+    let fast = p.warnings.iter().filter(|w| matches!(w, Warning::AxisOverspeed(_))).take(5);
+    for w in steps.chain(fast) {
+        eprintln!("mft: warning: {w}");
     }
     Ok(format!(
         "{}: {} poses, S 'B{:03b}', cycle time {:.1} s, {} files in {}",
-        opts.name,
-        program.poses.len(),
-        program.status,
-        program.cycle_time,
+        p.name,
+        p.solved.poses.len(),
+        p.solved.status,
+        p.solved.cycle_time,
         files.len(),
         out.display()
     ))

@@ -1,7 +1,7 @@
 //! `mft curve`, `mft raster`, `mft point`, `mft spiral`: parse the request
 //! into the library's parameter struct, plan, write the path file.
 
-use crate::krl::{robot_options, write_program, RobotArgs};
+use crate::krl::{program_request, write_program, RobotArgs};
 use crate::load_args::{parse_vector, LoadArgs};
 use crate::plan_args::{edge_by_point, EdgeArgs, OutputArgs, SampleArgs};
 use clap::Args;
@@ -40,11 +40,11 @@ fn finish(
     krl: Option<&FsPath>,
     robot: &RobotArgs,
 ) -> Result<(), String> {
-    // Bad robot options are refused before any file is written.
-    let options = krl.map(|_| robot_options(robot)).transpose()?;
+    // Bad robot options (or cell file) are refused before any file is written.
+    let request = krl.map(|_| program_request(robot)).transpose()?;
     output.write(path)?;
-    if let (Some(dir), Some(options)) = (krl, options) {
-        eprintln!("{}", write_program(path, Some(&part.mesh), robot, options, dir)?);
+    if let (Some(dir), Some(request)) = (krl, request) {
+        eprintln!("{}", write_program(path, Some(&part.mesh), robot, &request, dir)?);
     }
     Ok(())
 }

@@ -10,8 +10,14 @@
 //! connected surface with its boundary split into numbered edges; `plan`
 //! walks the mesh to make curves, rasters, points and spirals; `motion`,
 //! `robot` and `export` turn passes into a KUKA program.
+//!
+//! The requests are [`plan::PlanRequest`] (run by [`plan::plan`]) and
+//! [`robot::ProgramRequest`] (run by [`robot::program`]); the CLI, the wasm
+//! surface and the bridge only translate to them. [`defaults::Defaults`]
+//! holds every default they take.
 
 pub mod baseline;
+pub mod defaults;
 pub mod export;
 pub mod geom;
 pub mod mesh;

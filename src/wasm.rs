@@ -37,6 +37,19 @@ pub fn capabilities() -> JsValue {
     o.into()
 }
 
+/// The defaults of every request, for the page's initial field values:
+/// `{ load, raster, curve, point, spiral, program: { motion, config, krl,
+/// cell } }` (`mft::defaults::Defaults`). Each planner's entry is its
+/// parameters without the fields a request must give; `program` can be
+/// passed to `exportKrl` as it is.
+#[wasm_bindgen]
+pub fn defaults() -> Result<JsValue, JsError> {
+    use serde::Serialize;
+    crate::defaults::Defaults::default()
+        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        .map_err(|e| JsError::new(&format!("defaults: {e}")))
+}
+
 /// The KUKA program of a path given as its JSON text, as `mft krl` writes
 /// it: `{ name, src, dat, files: [{name, text}], csv, pathJson, cycleTime,
 /// status, poses, warnings }`. `params` is the library's

@@ -224,3 +224,25 @@ fn krl_of_a_plate_raster_is_a_timed_kuka_program() {
     let msg = message(p.export_krl(&json, bad).unwrap_err());
     assert!(msg.starts_with("KRL parameters:") && msg.contains("sped"), "{msg}");
 }
+
+#[wasm_bindgen_test]
+fn defaults_are_plain_objects_the_kernels_take() {
+    let d = mft::wasm::defaults().unwrap();
+    let raster = get(&d, "raster");
+    assert_eq!(get(&raster, "step").as_f64(), Some(29.4));
+    assert_eq!(get(&raster, "max_gap").as_f64(), Some(5.0));
+    assert!(get(&raster, "edge").is_undefined(), "an edge has no default");
+    let program = get(&d, "program");
+    assert_eq!(get(&get(&program, "motion"), "standoff").as_f64(), Some(35.0));
+    assert_eq!(get(&get(&program, "cell"), "robot").as_string().as_deref(), Some("KR16 L6-2"));
+    // The raster defaults plus an edge plan; the program defaults make the
+    // same program as no parameters at all.
+    let mut p = Planner::new();
+    p.load_mesh(PLATE, "plate_holes.stl", JsValue::UNDEFINED, None).unwrap();
+    Reflect::set(&raster, &JsValue::from_str("edge"), &JsValue::from_f64(1.0)).unwrap();
+    Reflect::set(&raster, &JsValue::from_str("step"), &JsValue::from_f64(100.0)).unwrap();
+    let json = p.plan("raster", raster, None).unwrap();
+    let with = p.export_krl(&json, program).unwrap();
+    let without = p.export_krl(&json, JsValue::UNDEFINED).unwrap();
+    assert_eq!(get(&with, "src").as_string(), get(&without, "src").as_string());
+}

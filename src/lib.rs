@@ -25,5 +25,7 @@ pub mod motion;
 pub mod path;
 pub mod plan;
 pub mod robot;
+#[cfg(test)]
+mod testing;
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;

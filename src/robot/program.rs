@@ -149,27 +149,14 @@ mod tests {
     use super::*;
     use crate::export::krl::KrlError;
     use crate::motion::MotionError;
-    use crate::path::{MeshRef, Pass, PathKind, PathPoint, Segment};
+    use crate::plan::RasterParams;
     use crate::robot::cell::CellError;
-    use glam::DVec3;
+    use crate::testing::plate;
 
-    /// `passes` passes on a plate z = 0, 300 mm long, 29.4 mm apart.
-    fn plate_path(passes: usize) -> Path {
-        let passes = (0..passes)
-            .map(|k| {
-                let points = (0..=30)
-                    .map(|i| PathPoint { p: DVec3::new(10.0 * i as f64, 29.4 * k as f64, 0.0), n: DVec3::Z, face: 0 })
-                    .collect();
-                Pass { kind: None, index: k, segments: vec![Segment { points }] }
-            })
-            .collect();
-        Path {
-            kind: PathKind::Raster,
-            mesh: MeshRef { name: "plate".into(), triangles: 2 },
-            params: serde_json::json!({}),
-            passes,
-            toolpath: None,
-        }
+    /// A raster 30 mm apart on the unit tests' plate, and the plate.
+    fn plate_raster() -> (Path, Mesh) {
+        let (part, bottom, _) = plate();
+        (crate::plan::raster(&part, &RasterParams::new(bottom, 30.0)).unwrap(), part.mesh)
     }
 
     /// The default request with the plate in reach of the robot.
@@ -223,24 +210,25 @@ mod tests {
         let mut r = plate_request();
         r.krl.name = "THIS_NAME_IS_WAY_TOO_LONG".into();
         // The empty path would fail planning; the name is found first.
-        let e = program(&plate_path(0), None, &r).unwrap_err();
+        let empty = Path { passes: Vec::new(), ..plate_raster().0 };
+        let e = program(&empty, None, &r).unwrap_err();
         assert!(matches!(e, ProgramError::Krl(KrlError::BadName { .. })), "{e}");
         assert!(e.to_string().contains("24"), "{e}");
-        let e = program(&plate_path(0), None, &plate_request()).unwrap_err();
+        let e = program(&empty, None, &plate_request()).unwrap_err();
         assert!(matches!(e, ProgramError::Motion(MotionError::EmptyPath)), "{e}");
     }
 
     #[test]
     fn the_program_holds_its_krl_csv_linked_path_and_solution() {
-        let path = plate_path(3);
+        let (path, mesh) = plate_raster();
         let mut r = plate_request();
         r.krl.name = "PLATE".into();
         r.motion.speed = 50.0;
-        let p = program(&path, None, &r).unwrap();
+        let p = program(&path, Some(&mesh), &r).unwrap();
         assert_eq!(p.name, "PLATE");
         let names: Vec<&str> = p.files.iter().map(|f| f.name.as_str()).collect();
         assert_eq!(names, ["PLATE.src", "PLATE.dat"]);
-        let solved = plan_program(&path, None, &r.cell, &r.motion, &r.config).unwrap();
+        let solved = plan_program(&path, Some(&mesh), &r.cell, &r.motion, &r.config).unwrap();
         assert_eq!(p.files, write_krl(&solved, &r.krl).unwrap());
         assert_eq!(p.csv, write_csv(&solved));
         assert_eq!(p.solved, solved);
@@ -264,7 +252,8 @@ mod tests {
         let mut r = plate_request();
         r.motion.speed = 20000.0;
         r.motion.accel = 1e7;
-        let p = program(&plate_path(3), None, &r).unwrap();
+        let (path, mesh) = plate_raster();
+        let p = program(&path, Some(&mesh), &r).unwrap();
         let fast: Vec<Warning> = p.solved.axis_overspeed.iter().map(|&j| Warning::AxisOverspeed(j)).collect();
         assert!(!fast.is_empty(), "20 m/s asks more than the axes give");
         assert_eq!(p.warnings[p.warnings.len() - fast.len()..], fast[..], "overspeeds come after the joint steps");

@@ -44,25 +44,13 @@ impl PlanRequest {
 ///
 /// ```
 /// use glam::DVec3;
-/// use mft::mesh::{from_raw, import::RawMesh, LoadOptions};
+/// use mft::mesh::{from_raw, import::RawMesh, LoadOptions, Mesh};
 /// use mft::plan::{plan, PlanRequest};
 ///
 /// // A 100 x 60 mm plate in z = 0 of 10 x 6 squares.
-/// let mut positions = Vec::new();
-/// for j in 0..=6 {
-///     for i in 0..=10 {
-///         positions.push(DVec3::new(10.0 * i as f64, 10.0 * j as f64, 0.0));
-///     }
-/// }
-/// let mut triangles = Vec::new();
-/// for j in 0..6u32 {
-///     for i in 0..10u32 {
-///         let a = j * 11 + i;
-///         triangles.push([a, a + 1, a + 12]);
-///         triangles.push([a, a + 12, a + 11]);
-///     }
-/// }
-/// let part = from_raw(&RawMesh { positions, triangles }, "plate", &LoadOptions::default()).unwrap();
+/// let grid = Mesh::from_grid(10, 6, |u, v| DVec3::new(100.0 * u, 60.0 * v, 0.0));
+/// let raw = RawMesh { positions: grid.positions, triangles: grid.triangles };
+/// let part = from_raw(&raw, "plate", &LoadOptions::default()).unwrap();
 /// // The edge along y = 0, whichever number the corner finder gave it.
 /// let edge = part.boundary.edges.iter().find(|e| e.start.y == 0.0 && e.end.y == 0.0).unwrap().id;
 /// let request: PlanRequest =

@@ -17,16 +17,22 @@ use crate::motion::MotionParams;
 use crate::path::Path;
 
 /// Everything a robot program is made with. Every field has its default
-/// (the cell: the built-in [`Cell::default_cell`]); unknown fields are
-/// refused. In JSON: `{"motion": {...}, "config": {...}, "krl": {...},
-/// "cell": {...}}`, each optional.
+/// (the cell: the built-in [`Cell::default_cell`], also for `"cell":
+/// null`); unknown fields are refused. In JSON: `{"motion": {...},
+/// "config": {...}, "krl": {...}, "cell": {...}}`, each optional.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ProgramRequest {
     pub motion: MotionParams,
     pub config: ConfigParams,
     pub krl: KrlOptions,
+    #[serde(deserialize_with = "cell_or_default")]
     pub cell: Cell,
+}
+
+/// A cell, or the built-in one for `null`.
+fn cell_or_default<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Cell, D::Error> {
+    Ok(Option::<Cell>::deserialize(d)?.unwrap_or_else(Cell::default_cell))
 }
 
 impl Default for ProgramRequest {
@@ -171,6 +177,12 @@ mod tests {
         let r: ProgramRequest = serde_json::from_str("{}").unwrap();
         assert_eq!(r, ProgramRequest::default());
         assert_eq!(r.cell, Cell::default_cell());
+        let r: ProgramRequest = serde_json::from_str(r#"{"cell": null}"#).unwrap();
+        assert_eq!(r.cell, Cell::default_cell());
+        let r: ProgramRequest =
+            serde_json::from_str(r#"{"cell": {"robot": "KR16 L6-2", "part": [1,2,3,0,0,0], "tool": [0,0,9,0,0,0]}}"#)
+                .unwrap();
+        assert_eq!((r.cell.part[0], r.cell.tool[2], r.cell.base), (1.0, 9.0, [0.0; 6]));
         let r: ProgramRequest = serde_json::from_str(r#"{"motion": {"speed": 200}, "krl": {"name": "P"}}"#).unwrap();
         assert_eq!(r.motion, MotionParams { speed: 200.0, ..MotionParams::default() });
         assert_eq!((r.krl.name.as_str(), r.krl.max_lines), ("P", KrlOptions::default().max_lines));

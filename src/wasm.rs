@@ -67,7 +67,11 @@ fn krl_view(path_json: &str, params: JsValue, mesh: Option<&crate::mesh::Mesh>) 
     let request: ProgramRequest = if params.is_undefined() || params.is_null() {
         ProgramRequest::default()
     } else {
-        serde_wasm_bindgen::from_value(params).map_err(|e| JsError::new(&format!("KRL parameters: {e}")))?
+        // Through serde_json, as the CLI reads it: serde_wasm_bindgen looks
+        // up a struct's own fields only, so it would let unknown ones pass.
+        let params: serde_json::Value =
+            serde_wasm_bindgen::from_value(params).map_err(|e| JsError::new(&format!("KRL parameters: {e}")))?;
+        serde_json::from_value(params).map_err(|e| JsError::new(&format!("KRL parameters: {e}")))?
     };
     let p = program(&path, mesh, &request).map_err(|e| JsError::new(&e.to_string()))?;
     let o = Object::new();

@@ -9,6 +9,7 @@
 use crate::mesh::query::{display_mesh, MeshBvh};
 use crate::mesh::{load_bytes, LoadOptions, Part};
 use crate::path::Path;
+use crate::robot::{program, ProgramRequest};
 use js_sys::{Array, Float32Array, Function, Object, Reflect, Uint32Array};
 use wasm_bindgen::prelude::*;
 
@@ -37,11 +38,24 @@ pub fn capabilities() -> JsValue {
     o.into()
 }
 
+/// The defaults of every request, for the page's initial field values:
+/// `{ load, raster, curve, point, spiral, program: { motion, config, krl,
+/// cell } }` (`mft::defaults::Defaults`). Each planner's entry is its
+/// parameters without the fields a request must give; `program` can be
+/// passed to `exportKrl` as it is.
+#[wasm_bindgen]
+pub fn defaults() -> Result<JsValue, JsError> {
+    use serde::Serialize;
+    crate::defaults::Defaults::default()
+        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        .map_err(|e| JsError::new(&format!("defaults: {e}")))
+}
+
 /// The KUKA program of a path given as its JSON text, as `mft krl` writes
 /// it: `{ name, src, dat, files: [{name, text}], csv, pathJson, cycleTime,
-/// status, poses, warnings }`. `params` is `{ motion, config, krl, cell }` with
-/// the library's `MotionParams`, `ConfigParams`, `KrlOptions` and a cell
-/// description (each optional; missing fields take the CLI's defaults).
+/// status, poses, warnings }`. `params` is the library's
+/// `mft::robot::ProgramRequest` `{ motion, config, krl, cell }` (each
+/// optional; missing fields take the defaults the CLI has too).
 /// Links are planned without the mesh (`mft krl` without `--mesh`);
 /// `Planner.exportKrl` uses the loaded part.
 #[wasm_bindgen(js_name = exportKrl)]
@@ -51,34 +65,39 @@ pub fn export_krl(path_json: &str, params: JsValue) -> Result<JsValue, JsError> 
 
 fn krl_view(path_json: &str, params: JsValue, mesh: Option<&crate::mesh::Mesh>) -> Result<JsValue, JsError> {
     let path = Path::from_json(path_json).map_err(|e| JsError::new(&format!("path JSON: {e}")))?;
-    let params: serde_json::Value = if params.is_undefined() || params.is_null() {
-        serde_json::Value::Object(Default::default())
+    let request: ProgramRequest = if params.is_undefined() || params.is_null() {
+        ProgramRequest::default()
     } else {
-        serde_wasm_bindgen::from_value(params).map_err(|e| JsError::new(&format!("KRL parameters: {e}")))?
+        // Through serde_json, as the CLI reads it: serde_wasm_bindgen looks
+        // up a struct's own fields only, so it would let unknown ones pass.
+        let params: serde_json::Value =
+            serde_wasm_bindgen::from_value(params).map_err(|e| JsError::new(&format!("KRL parameters: {e}")))?;
+        serde_json::from_value(params).map_err(|e| JsError::new(&format!("KRL parameters: {e}")))?
     };
-    let k = kernels::krl(&path, mesh, params).map_err(|e| JsError::new(&e))?;
+    let p = program(&path, mesh, &request).map_err(|e| JsError::new(&e.to_string()))?;
     let o = Object::new();
-    set(&o, "name", &JsValue::from_str(&k.name));
-    let find = |ext: &str| k.files.iter().find(|(n, _)| *n == format!("{}.{ext}", k.name)).map(|(_, t)| t.as_str());
+    set(&o, "name", &JsValue::from_str(&p.name));
+    let find = |ext: &str| p.files.iter().find(|f| f.name == format!("{}.{ext}", p.name)).map(|f| f.text.as_str());
     set(&o, "src", &JsValue::from_str(find("src").unwrap_or_default()));
     set(&o, "dat", &JsValue::from_str(find("dat").unwrap_or_default()));
-    let files: Array = k
+    let files: Array = p
         .files
         .iter()
-        .map(|(n, t)| {
+        .map(|file| {
             let f = Object::new();
-            set(&f, "name", &JsValue::from_str(n));
-            set(&f, "text", &JsValue::from_str(t));
+            set(&f, "name", &JsValue::from_str(&file.name));
+            set(&f, "text", &JsValue::from_str(&file.text));
             JsValue::from(f)
         })
         .collect();
     set(&o, "files", &files);
-    set(&o, "csv", &JsValue::from_str(&k.csv));
-    set(&o, "pathJson", &JsValue::from_str(&k.linked_json));
-    set(&o, "cycleTime", &JsValue::from_f64(k.cycle_time));
-    set(&o, "status", &JsValue::from_f64(k.status as f64));
-    set(&o, "poses", &JsValue::from_f64(k.poses as f64));
-    set(&o, "warnings", &strings(&k.warnings));
+    set(&o, "csv", &JsValue::from_str(&p.csv));
+    set(&o, "pathJson", &JsValue::from_str(&p.linked.to_json()));
+    set(&o, "cycleTime", &JsValue::from_f64(p.solved.cycle_time));
+    set(&o, "status", &JsValue::from_f64(f64::from(p.solved.status)));
+    set(&o, "poses", &JsValue::from_f64(p.solved.poses.len() as f64));
+    let warnings: Vec<String> = p.warnings.iter().map(ToString::to_string).collect();
+    set(&o, "warnings", &strings(&warnings));
     Ok(o.into())
 }
 
@@ -129,23 +148,22 @@ impl Planner {
     }
 
     /// Plans a path of `kind` ("raster", "curve", "point", "spiral") with
-    /// the planner's parameter struct given as a JS object. `progress`, if
-    /// given, is called as `progress(fraction, stage)`. Returns the path
-    /// JSON text (`mft-path` version 1).
+    /// the planner's parameter struct given as a JS object (the
+    /// `mft::plan::PlanRequest` of that kind, without its `kind` field).
+    /// `progress`, if given, is called as `progress(fraction, stage)`.
+    /// Returns the path JSON text (`mft-path` version 1).
     pub fn plan(&mut self, kind: &str, params: JsValue, progress: Option<Function>) -> Result<String, JsError> {
         let part = self.part.as_ref().ok_or_else(|| JsError::new("no mesh loaded: load a mesh before planning"))?;
         let params: serde_json::Value =
             serde_wasm_bindgen::from_value(params).map_err(|e| JsError::new(&format!("{kind} parameters: {e}")))?;
-        let report = |fraction: f64, stage: &str| {
+        let request = kernels::plan_request(kind, params).map_err(|e| JsError::new(&e))?;
+        let mut report = |fraction: f64, stage: &str| {
             if let Some(f) = &progress {
                 let _ = f.call2(&JsValue::NULL, &JsValue::from_f64(fraction), &JsValue::from_str(stage));
             }
         };
-        report(0.0, &format!("planning {kind}"));
-        let path = kernels::plan(part, kind, params, &report).map_err(|e| JsError::new(&e))?;
-        let json = path.to_json();
-        report(1.0, "done");
-        Ok(json)
+        let path = crate::plan::plan(part, &request, &mut report).map_err(|e| JsError::new(&e.to_string()))?;
+        Ok(path.to_json())
     }
 
     /// Like the free `exportKrl`, with links checked against the loaded part
@@ -256,107 +274,25 @@ fn part_view(part: &Part, display_triangles: usize) -> JsValue {
     o.into()
 }
 
-/// The library kernels this surface calls, with the page's JSON read into
-/// the same parameter structs the CLI fills. (While a kernel was missing
-/// from the library, its entry in `PRESENT` was false and calling it threw
+/// Which library kernels this surface has, and the page's planning request
+/// read into the library's `PlanRequest`. (While a kernel was missing from
+/// the library, its entry in `PRESENT` was false and calling it threw
 /// "... is not available in this build".)
 mod kernels {
-    use crate::export::csv::write_csv;
-    use crate::export::krl::{validate_name, write_krl, KrlOptions};
-    use crate::mesh::Mesh;
-    use crate::mesh::Part;
-    use crate::motion::MotionParams;
-    use crate::path::Path;
-    use crate::plan;
-    use crate::robot::cell::Cell;
-    use crate::robot::config::ConfigParams;
-    use crate::robot::plan_program;
+    use crate::path::PathKind;
+    use crate::plan::PlanRequest;
 
     /// Kernel names and whether this build has them (for `capabilities()`).
     pub const PRESENT: &[(&str, bool)] =
         &[("load", true), ("raster", true), ("curve", true), ("point", true), ("spiral", true), ("krl", true)];
 
-    /// The planner's parameter struct from the page's JSON, as the CLI reads it.
-    fn params<T: serde::de::DeserializeOwned>(kind: &str, v: serde_json::Value) -> Result<T, String> {
-        serde_json::from_value(v).map_err(|e| format!("{kind} parameters: {e}"))
-    }
-
-    /// Runs the planner of `kind`. A raster tells `progress` after each
-    /// pass; the single-curve planners (curve, point, spiral) are told only
-    /// where they start and end.
-    pub fn plan(part: &Part, kind: &str, v: serde_json::Value, progress: &dyn Fn(f64, &str)) -> Result<Path, String> {
-        let planned = match kind {
-            "raster" => plan::raster_with_progress(part, &params(kind, v)?, &mut |f, stage| progress(f, stage)),
-            "curve" => plan::curve(part, &params(kind, v)?),
-            "point" => plan::point(part, &params(kind, v)?),
-            "spiral" => plan::spiral(part, &params(kind, v)?),
-            other => {
-                return Err(format!("path kind: unknown kind {other:?} (expected raster, curve, point or spiral)"))
-            }
+    /// The request of the page's `kind` and parameters (a JSON object).
+    pub fn plan_request(kind: &str, params: serde_json::Value) -> Result<PlanRequest, String> {
+        let kind: PathKind = serde_json::from_value(kind.into()).map_err(|e| format!("path kind: {e}"))?;
+        let serde_json::Value::Object(mut fields) = params else {
+            return Err(format!("{} parameters: expected an object", kind.name()));
         };
-        planned.map_err(|e| e.to_string())
-    }
-
-    /// A KUKA program as text files, with what the page shows about it.
-    pub struct Krl {
-        pub name: String,
-        pub files: Vec<(String, String)>,
-        pub csv: String,
-        pub linked_json: String,
-        pub cycle_time: f64,
-        pub status: u8,
-        pub poses: usize,
-        pub warnings: Vec<String>,
-    }
-
-    /// `mft krl`'s options, as one request.
-    #[derive(serde::Deserialize, Default)]
-    #[serde(default, deny_unknown_fields)]
-    struct KrlRequest {
-        motion: MotionParams,
-        config: ConfigParams,
-        krl: KrlOptions,
-        cell: Option<serde_json::Value>,
-    }
-
-    /// Links, times and solves `path` for the cell's robot and writes KRL,
-    /// the same steps as `mft krl` (src/bin/mft/krl.rs).
-    pub fn krl(path: &Path, mesh: Option<&Mesh>, v: serde_json::Value) -> Result<Krl, String> {
-        let req: KrlRequest = serde_json::from_value(v).map_err(|e| format!("KRL parameters: {e}"))?;
-        if path.points().next().is_none() {
-            return Err("the path has no points".into());
-        }
-        validate_name(&req.krl.name).map_err(|e| e.to_string())?;
-        let cell = match &req.cell {
-            Some(c) => Cell::from_json(&c.to_string(), "cell").map_err(|e| e.to_string())?,
-            None => Cell::default_cell(),
-        };
-        let program = plan_program(path, mesh, &cell, &req.motion, &req.config).map_err(|e| e.to_string())?;
-        let files =
-            write_krl(&program, &req.krl).map_err(|e| e.to_string())?.into_iter().map(|f| (f.name, f.text)).collect();
-        let linked = Path { toolpath: Some(program.toolpath()), ..path.clone() };
-        let mut warnings: Vec<String> = program
-            .jumps
-            .iter()
-            .map(|j| format!("A{} steps {:.1}° into pose {}", j.axis + 1, j.step, j.index))
-            .collect();
-        warnings.extend(program.axis_overspeed.iter().map(|j| {
-            format!(
-                "A{} would need {:.0}°/s into pose {} (the controller will slow down there)",
-                j.axis + 1,
-                j.step,
-                j.index
-            )
-        }));
-        Ok(Krl {
-            name: req.krl.name.clone(),
-            files,
-            csv: write_csv(&program),
-            linked_json: linked.to_json(),
-            cycle_time: program.cycle_time,
-            status: program.status,
-            poses: program.poses.len(),
-            warnings,
-        })
+        fields.insert("kind".into(), kind.name().into());
+        serde_json::from_value(fields.into()).map_err(|e| format!("{} parameters: {e}", kind.name()))
     }
 }

@@ -5,18 +5,14 @@
 
 use std::path::{Path as FsPath, PathBuf};
 
-use mft::mesh::Mesh;
-
-use mft::export::{
-    csv::write_csv,
-    krl::{write_krl, KrlOptions},
-};
+use mft::export::krl::KrlOptions;
 use mft::geom::frames::Twist;
-use mft::motion::MotionParams;
+use mft::mesh::Mesh;
+use mft::motion::{MotionError, MotionParams};
 use mft::path::Path;
 use mft::robot::cell::Cell;
 use mft::robot::config::ConfigParams;
-use mft::robot::plan_program;
+use mft::robot::{program, ProgramError, ProgramRequest, Warning};
 
 #[derive(clap::Args)]
 pub struct KrlArgs {
@@ -36,32 +32,33 @@ pub struct KrlArgs {
 }
 
 /// The robot program options, shared by `mft krl` and the planners' `--krl`.
+/// Their defaults are the library's (`MotionParams`, `ConfigParams`, `KrlOptions`).
 #[derive(clap::Args)]
 #[command(next_help_heading = "Robot program")]
 pub struct RobotArgs {
     /// Cell description (JSON); the built-in cells/default.json if absent.
     #[arg(long)]
     cell: Option<PathBuf>,
-    /// TCP distance from the surface along the normal, mm [default: 35].
-    #[arg(long)]
-    standoff: Option<f64>,
-    /// Scan speed, mm/s [default: 100].
-    #[arg(long)]
-    speed: Option<f64>,
-    /// Acceleration limit along the path, mm/s² [default: 500].
-    #[arg(long)]
-    accel: Option<f64>,
-    /// Lift of links that would cut the part or cross a hole, mm [default: 50].
-    #[arg(long)]
-    retract: Option<f64>,
-    /// Smallest allowed |A5|, degrees [default: 5].
-    #[arg(long)]
-    singularity_margin: Option<f64>,
-    /// Smooth the tool axis along each scan over this many mm [default: 0,
-    /// the facet normals]: facet normals jump at triangle edges and, at a
-    /// standoff, zig-zag the TCP, which the corner limits slow down.
-    #[arg(long, value_name = "MM")]
-    smooth_normals: Option<f64>,
+    /// TCP distance from the surface along the normal, mm.
+    #[arg(long, default_value_t = MotionParams::default().standoff)]
+    standoff: f64,
+    /// Scan speed, mm/s.
+    #[arg(long, default_value_t = MotionParams::default().speed)]
+    speed: f64,
+    /// Acceleration limit along the path, mm/s².
+    #[arg(long, default_value_t = MotionParams::default().accel)]
+    accel: f64,
+    /// Lift of links that would cut the part or cross a hole, mm.
+    #[arg(long, default_value_t = MotionParams::default().retract)]
+    retract: f64,
+    /// Smallest allowed |A5|, degrees.
+    #[arg(long, default_value_t = ConfigParams::default().singularity_margin)]
+    singularity_margin: f64,
+    /// Smooth the tool axis along each scan over this many mm (0: the facet
+    /// normals): facet normals jump at triangle edges and, at a standoff,
+    /// zig-zag the TCP, which the corner limits slow down.
+    #[arg(long, value_name = "MM", default_value_t = MotionParams::default().smooth_normals)]
+    smooth_normals: f64,
     /// Rotation about the normal: `minimal` (steady wrist) or `travel` (x along travel).
     #[arg(long, value_parser = ["minimal", "travel"])]
     twist: Option<String>,
@@ -74,117 +71,99 @@ pub struct RobotArgs {
     /// Also write NAME.csv (x,y,z,a,b,c,t,v).
     #[arg(long)]
     csv: bool,
-    /// Program name, ≤ 24 characters [default: MFT_PATH].
-    #[arg(long)]
-    name: Option<String>,
-    /// Most motion lines per module before splitting [default: 1400].
-    #[arg(long)]
-    max_lines: Option<usize>,
+    /// Program name, ≤ 24 characters.
+    #[arg(long, default_value_t = KrlOptions::default().name)]
+    name: String,
+    /// Most motion lines per module before splitting.
+    #[arg(long, default_value_t = KrlOptions::default().max_lines)]
+    max_lines: usize,
 }
 
 pub fn run(a: &KrlArgs) -> Result<(), String> {
-    let text = std::fs::read_to_string(&a.path).map_err(|e| format!("{}: {e}", a.path.display()))?;
-    let path = Path::from_json(&text).map_err(|e| format!("{}: {e}", a.path.display()))?;
+    let path = Path::from_file(&a.path).map_err(|e| e.to_string())?;
     if path.points().next().is_none() {
-        return Err(format!("{}: the path has no points", a.path.display()));
+        return Err(format!("{}: {}", a.path.display(), MotionError::EmptyPath));
     }
+    let request = program_request(&a.robot)?;
     let mesh = match &a.mesh {
         Some(f) => Some(mft::mesh::load_file(f, &a.load.options()?).map_err(|e| e.to_string())?.mesh),
         None => None,
     };
-    let options = robot_options(&a.robot)?;
-    println!("{}", write_program(&path, mesh.as_ref(), &a.robot, options, &a.out)?);
+    println!("{}", write_program(&path, mesh.as_ref(), &a.robot, &request, &a.out)?);
     Ok(())
 }
 
-/// The motion, configuration and KRL options the robot arguments ask for,
-/// checked (so a planner can refuse them before it writes anything).
-pub fn robot_options(a: &RobotArgs) -> Result<RobotOptions, String> {
+/// The robot program request the arguments ask for, its cell read and the
+/// whole checked (so a planner can refuse it before it writes anything).
+pub fn program_request(a: &RobotArgs) -> Result<ProgramRequest, String> {
     let d = MotionParams::default();
-    let motion = MotionParams {
-        standoff: a.standoff.unwrap_or(d.standoff),
-        speed: a.speed.unwrap_or(d.speed),
-        accel: a.accel.unwrap_or(d.accel),
-        retract: a.retract.unwrap_or(d.retract),
-        smooth_normals: a.smooth_normals.unwrap_or(d.smooth_normals),
-        twist: match a.twist.as_deref() {
-            Some("travel") => Twist::Travel,
-            Some(_) => Twist::Minimal,
-            None => d.twist,
+    let request = ProgramRequest {
+        motion: MotionParams {
+            standoff: a.standoff,
+            speed: a.speed,
+            accel: a.accel,
+            retract: a.retract,
+            smooth_normals: a.smooth_normals,
+            twist: match a.twist.as_deref() {
+                Some("travel") => Twist::Travel,
+                Some(_) => Twist::Minimal,
+                None => d.twist,
+            },
+            ..d
         },
-        ..d
+        config: ConfigParams { singularity_margin: a.singularity_margin, ..ConfigParams::default() },
+        krl: KrlOptions { name: a.name.clone(), axes: a.axes, max_lines: a.max_lines, ..KrlOptions::default() },
+        cell: match &a.cell {
+            Some(f) => Cell::from_file(f).map_err(|e| e.to_string())?,
+            None => Cell::default_cell(),
+        },
     };
-    motion.validate().map_err(|e| match e {
+    request.validate().map_err(message)?;
+    Ok(request)
+}
+
+/// The error's one line, naming the flag where the CLI has one.
+fn message(e: ProgramError) -> String {
+    match e {
         // The motion fields the CLI sets have flags of the same names.
-        mft::motion::MotionError::BadParameter { name, value, what } => {
+        ProgramError::Motion(MotionError::BadParameter { name, value, what }) => {
             format!("--{}={value}: {what}", name.replace('_', "-"))
         }
         other => other.to_string(),
-    })?;
-    let mut config = ConfigParams::default();
-    if let Some(m) = a.singularity_margin {
-        config.singularity_margin = m;
     }
-    let k = KrlOptions::default();
-    let opts = KrlOptions {
-        name: a.name.clone().unwrap_or(k.name),
-        axes: a.axes,
-        max_lines: a.max_lines.unwrap_or(k.max_lines),
-        ..k
-    };
-    mft::export::krl::validate_name(&opts.name).map_err(|e| e.to_string())?;
-    Ok((motion, config, opts))
 }
 
-/// What [`robot_options`] checks: motion, configuration and KRL options.
-pub type RobotOptions = (MotionParams, ConfigParams, KrlOptions);
-
-/// Plans the robot program for `path` with the checked `options` (and the
-/// cell and output choices of `a`), writes its files into `out`, prints
-/// warnings to stderr and returns a one-line summary.
+/// Makes the robot program of `path` for the checked `request`, writes its
+/// files (and the CSV and linked path when `a` asks for them) into `out`,
+/// prints the first warnings of each kind to stderr and returns a one-line
+/// summary.
 pub fn write_program(
     path: &Path,
     mesh: Option<&Mesh>,
     a: &RobotArgs,
-    options: RobotOptions,
+    request: &ProgramRequest,
     out: &FsPath,
 ) -> Result<String, String> {
-    let cell = match &a.cell {
-        Some(f) => {
-            let t = std::fs::read_to_string(f).map_err(|e| format!("{}: {e}", f.display()))?;
-            Cell::from_json(&t, &f.display().to_string()).map_err(|e| e.to_string())?
-        }
-        None => Cell::default_cell(),
-    };
-    let (motion, config, opts) = options;
-    let program = plan_program(path, mesh, &cell, &motion, &config).map_err(|e| e.to_string())?;
-    let mut files: Vec<(String, String)> =
-        write_krl(&program, &opts).map_err(|e| e.to_string())?.into_iter().map(|f| (f.name, f.text)).collect();
+    let p = program(path, mesh, request).map_err(message)?;
+    let mut files: Vec<(String, String)> = p.files.into_iter().map(|f| (f.name, f.text)).collect();
     if a.csv {
-        files.push((format!("{}.csv", opts.name), write_csv(&program)));
+        files.push((format!("{}.csv", p.name), p.csv));
     }
     if a.json {
-        let linked = Path { toolpath: Some(program.toolpath()), ..path.clone() };
-        files.push((format!("{}.json", opts.name), linked.to_json()));
+        files.push((format!("{}.json", p.name), p.linked.to_json()));
     }
     write_atomically(out, &files)?;
-    for j in program.jumps.iter().take(5) {
-        eprintln!("mft: warning: A{} steps {:.1}° into pose {}", j.axis + 1, j.step, j.index);
-    }
-    for j in program.axis_overspeed.iter().take(5) {
-        eprintln!(
-            "mft: warning: A{} would need {:.0}°/s into pose {} (the controller will slow down there)",
-            j.axis + 1,
-            j.step,
-            j.index
-        );
+    let steps = p.warnings.iter().filter(|w| matches!(w, Warning::JointStep(_))).take(5);
+    let fast = p.warnings.iter().filter(|w| matches!(w, Warning::AxisOverspeed(_))).take(5);
+    for w in steps.chain(fast) {
+        eprintln!("mft: warning: {w}");
     }
     Ok(format!(
         "{}: {} poses, S 'B{:03b}', cycle time {:.1} s, {} files in {}",
-        opts.name,
-        program.poses.len(),
-        program.status,
-        program.cycle_time,
+        p.name,
+        p.solved.poses.len(),
+        p.solved.status,
+        p.solved.cycle_time,
         files.len(),
         out.display()
     ))

@@ -1,18 +1,35 @@
 //! `mft curve`, `mft raster`, `mft point`, `mft spiral`: parse the request
 //! into the library's parameter struct, plan, write the path file.
 
-use crate::krl::{robot_options, write_program, RobotArgs};
+use crate::krl::{program_request, write_program, RobotArgs};
 use crate::load_args::{parse_vector, LoadArgs};
 use crate::plan_args::{edge_by_point, EdgeArgs, OutputArgs, SampleArgs};
 use clap::Args;
 use mft::mesh::{load_file, Part};
 use mft::path::Path;
-use mft::plan::{Centre, CurveParams, PointParams, RasterParams, SpiralParams};
+use mft::plan::{
+    Centre, CurveParams, PlanRequest, PointParams, RasterParams, SpiralParams, DEFAULT_ANGLES_PER_TURN, DEFAULT_STEP,
+};
 use std::io::IsTerminal;
 use std::path::{Path as FsPath, PathBuf};
 
 fn load(mesh: &FsPath, load: &LoadArgs) -> Result<Part, String> {
     load_file(mesh, &load.options()?).map_err(|e| e.to_string())
+}
+
+/// Plans `request` on `part`, telling its progress on the terminal's last
+/// line (cleared when done) when stderr is a terminal.
+fn plan(part: &Part, request: &PlanRequest) -> Result<Path, String> {
+    let terminal = std::io::stderr().is_terminal();
+    let planned = mft::plan::plan(part, request, &mut |f, stage| {
+        if terminal {
+            eprint!("\r{stage} ({:.0}%)   ", 100.0 * f);
+        }
+    });
+    if terminal {
+        eprint!("\r{:40}\r", "");
+    }
+    planned.map_err(|e| e.to_string())
 }
 
 /// Writes the path file, then the robot program when `--krl DIR` asks for one.
@@ -23,11 +40,11 @@ fn finish(
     krl: Option<&FsPath>,
     robot: &RobotArgs,
 ) -> Result<(), String> {
-    // Bad robot options are refused before any file is written.
-    let options = krl.map(|_| robot_options(robot)).transpose()?;
+    // Bad robot options (or cell file) are refused before any file is written.
+    let request = krl.map(|_| program_request(robot)).transpose()?;
     output.write(path)?;
-    if let (Some(dir), Some(options)) = (krl, options) {
-        eprintln!("{}", write_program(path, Some(&part.mesh), robot, options, dir)?);
+    if let (Some(dir), Some(request)) = (krl, request) {
+        eprintln!("{}", write_program(path, Some(&part.mesh), robot, &request, dir)?);
     }
     Ok(())
 }
@@ -63,7 +80,7 @@ pub fn curve(a: &CurveArgs) -> Result<(), String> {
         max_gap: a.sample.max_gap,
         tolerance: a.sample.tolerance,
     };
-    let path = mft::plan::curve(&part, &params).map_err(|e| e.to_string())?;
+    let path = plan(&part, &PlanRequest::Curve(params))?;
     finish(&part, &path, &a.output, a.krl.as_deref(), &a.robot)
 }
 
@@ -74,8 +91,12 @@ pub struct RasterArgs {
     pub mesh: PathBuf,
     #[command(flatten)]
     pub edge: EdgeArgs,
-    /// Spacing between passes along the surface, mm (the paper's probe: 29.4).
-    #[arg(long, value_name = "MM", allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "MM",
+        allow_negative_numbers = true,
+        help = format!("Spacing between passes along the surface, mm (the paper's probe: {DEFAULT_STEP})")
+    )]
     pub step: f64,
     /// Distance of the first pass from the edge, mm [default: step/2].
     #[arg(long, value_name = "MM", allow_negative_numbers = true)]
@@ -115,17 +136,7 @@ pub fn raster(a: &RasterArgs) -> Result<(), String> {
         closing: !a.no_closing,
         fill_holes: !a.no_fill,
     };
-    let path = if std::io::stderr().is_terminal() {
-        // Progress on one line of the terminal, cleared when done.
-        let shown = mft::plan::raster_with_progress(&part, &params, &mut |f, stage| {
-            eprint!("\rplanning: {stage} ({:.0}%)   ", 100.0 * f);
-        });
-        eprint!("\r{:40}\r", "");
-        shown
-    } else {
-        mft::plan::raster(&part, &params)
-    }
-    .map_err(|e| e.to_string())?;
+    let path = plan(&part, &PlanRequest::Raster(params))?;
     finish(&part, &path, &a.output, a.krl.as_deref(), &a.robot)
 }
 
@@ -168,7 +179,7 @@ pub fn point(a: &PointArgs) -> Result<(), String> {
     let part = load(&a.mesh, &a.load)?;
     let (edge_a, d1) = edge_distance(&part, &a.from[0])?;
     let (edge_b, d2) = edge_distance(&part, &a.from[1])?;
-    let path = mft::plan::point(&part, &PointParams { edge_a, d1, edge_b, d2 }).map_err(|e| e.to_string())?;
+    let path = plan(&part, &PlanRequest::Point(PointParams { edge_a, d1, edge_b, d2 }))?;
     if a.output.output.is_some() {
         if let Some(q) = path.points().next() {
             eprintln!("point ({:.4}, {:.4}, {:.4}) on triangle {}", q.p.x, q.p.y, q.p.z, q.face);
@@ -201,7 +212,7 @@ pub struct SpiralArgs {
     #[arg(long, value_name = "MM", default_value_t = 0.0, allow_negative_numbers = true)]
     pub start: f64,
     /// Cutting planes per turn.
-    #[arg(long, value_name = "N", default_value_t = 180)]
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_ANGLES_PER_TURN)]
     pub angles_per_turn: usize,
     #[command(flatten)]
     pub sample: SampleArgs,
@@ -231,6 +242,6 @@ pub fn spiral(a: &SpiralArgs) -> Result<(), String> {
         max_gap: a.sample.max_gap,
         tolerance: a.sample.tolerance,
     };
-    let path = mft::plan::spiral(&part, &params).map_err(|e| e.to_string())?;
+    let path = plan(&part, &PlanRequest::Spiral(params))?;
     finish(&part, &path, &a.output, a.krl.as_deref(), &a.robot)
 }

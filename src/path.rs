@@ -1,5 +1,5 @@
 //! The path file: the JSON contract between library, CLI, page and bridge
-//! (see DESIGN.md, "The path file"). Planners produce a [`Path`] of passes;
+//! (docs/design.md, "The path file"). Planners produce a [`Path`] of passes;
 //! linking adds a [`Toolpath`] of timed poses.
 
 use crate::geom::frames;

@@ -13,10 +13,6 @@ use mft::plan::{
 use std::io::IsTerminal;
 use std::path::{Path as FsPath, PathBuf};
 
-fn load(mesh: &FsPath, load: &LoadArgs) -> Result<Part, String> {
-    load_file(mesh, &load.options()?).map_err(|e| e.to_string())
-}
-
 /// Plans `request` on `part`, telling its progress on the terminal's last
 /// line (cleared when done) when stderr is a terminal.
 fn plan(part: &Part, request: &PlanRequest) -> Result<Path, String> {
@@ -32,21 +28,37 @@ fn plan(part: &Part, request: &PlanRequest) -> Result<Path, String> {
     planned.map_err(|e| e.to_string())
 }
 
-/// Writes the path file, then the robot program when `--krl DIR` asks for one.
-fn finish(
-    part: &Part,
-    path: &Path,
-    output: &OutputArgs,
-    krl: Option<&FsPath>,
-    robot: &RobotArgs,
-) -> Result<(), String> {
-    // Bad robot options (or cell file) are refused before any file is written.
-    let request = krl.map(|_| program_request(robot)).transpose()?;
-    output.write(path)?;
-    if let (Some(dir), Some(request)) = (krl, request) {
-        eprintln!("{}", write_program(path, Some(&part.mesh), robot, &request, dir)?);
+/// What every planner takes besides its request: where the path file goes,
+/// how the mesh is read, and the robot program `--krl DIR` asks for.
+#[derive(Args)]
+pub struct PlannerArgs {
+    #[command(flatten)]
+    pub output: OutputArgs,
+    #[command(flatten)]
+    pub load: LoadArgs,
+    /// Also write a KUKA KRL program for the path into this folder (see `mft krl`).
+    #[arg(long, value_name = "DIR")]
+    pub krl: Option<PathBuf>,
+    #[command(flatten)]
+    pub robot: RobotArgs,
+}
+
+impl PlannerArgs {
+    /// Loads and repairs the mesh file with the load options.
+    fn load(&self, mesh: &FsPath) -> Result<Part, String> {
+        load_file(mesh, &self.load.options()?).map_err(|e| e.to_string())
     }
-    Ok(())
+
+    /// Writes the path file, then the robot program when `--krl DIR` asks for one.
+    fn finish(&self, part: &Part, path: &Path) -> Result<(), String> {
+        // Bad robot options (or cell file) are refused before any file is written.
+        let request = self.krl.as_ref().map(|_| program_request(&self.robot)).transpose()?;
+        self.output.write(path)?;
+        if let (Some(dir), Some(request)) = (&self.krl, request) {
+            eprintln!("{}", write_program(path, Some(&part.mesh), &self.robot, &request, dir)?);
+        }
+        Ok(())
+    }
 }
 
 /// A curve at one surface distance from an edge (paper Eqs. 1-9).
@@ -62,18 +74,11 @@ pub struct CurveArgs {
     #[command(flatten)]
     pub sample: SampleArgs,
     #[command(flatten)]
-    pub output: OutputArgs,
-    #[command(flatten)]
-    pub load: LoadArgs,
-    /// Also write a KUKA KRL program for the path into this folder (see `mft krl`).
-    #[arg(long, value_name = "DIR")]
-    pub krl: Option<PathBuf>,
-    #[command(flatten)]
-    pub robot: RobotArgs,
+    pub common: PlannerArgs,
 }
 
 pub fn curve(a: &CurveArgs) -> Result<(), String> {
-    let part = load(&a.mesh, &a.load)?;
+    let part = a.common.load(&a.mesh)?;
     let params = CurveParams {
         edge: a.edge.resolve(&part)?,
         distance: a.distance,
@@ -81,7 +86,7 @@ pub fn curve(a: &CurveArgs) -> Result<(), String> {
         tolerance: a.sample.tolerance,
     };
     let path = plan(&part, &PlanRequest::Curve(params))?;
-    finish(&part, &path, &a.output, a.krl.as_deref(), &a.robot)
+    a.common.finish(&part, &path)
 }
 
 /// Passes parallel to an edge until the surface is covered (paper Fig. 8).
@@ -114,18 +119,11 @@ pub struct RasterArgs {
     #[command(flatten)]
     pub sample: SampleArgs,
     #[command(flatten)]
-    pub output: OutputArgs,
-    #[command(flatten)]
-    pub load: LoadArgs,
-    /// Also write a KUKA KRL program for the path into this folder (see `mft krl`).
-    #[arg(long, value_name = "DIR")]
-    pub krl: Option<PathBuf>,
-    #[command(flatten)]
-    pub robot: RobotArgs,
+    pub common: PlannerArgs,
 }
 
 pub fn raster(a: &RasterArgs) -> Result<(), String> {
-    let part = load(&a.mesh, &a.load)?;
+    let part = a.common.load(&a.mesh)?;
     let params = RasterParams {
         edge: a.edge.resolve(&part)?,
         step: a.step,
@@ -137,7 +135,7 @@ pub fn raster(a: &RasterArgs) -> Result<(), String> {
         fill_holes: !a.no_fill,
     };
     let path = plan(&part, &PlanRequest::Raster(params))?;
-    finish(&part, &path, &a.output, a.krl.as_deref(), &a.robot)
+    a.common.finish(&part, &path)
 }
 
 /// The point at surface distance D1 from one edge and D2 from another (paper Fig. 9a).
@@ -149,14 +147,7 @@ pub struct PointArgs {
     #[arg(long = "from", value_name = "EDGE:D", required = true, num_args = 1, allow_hyphen_values = true)]
     pub from: Vec<String>,
     #[command(flatten)]
-    pub output: OutputArgs,
-    #[command(flatten)]
-    pub load: LoadArgs,
-    /// Also write a KUKA KRL program for the path into this folder (see `mft krl`).
-    #[arg(long, value_name = "DIR")]
-    pub krl: Option<PathBuf>,
-    #[command(flatten)]
-    pub robot: RobotArgs,
+    pub common: PlannerArgs,
 }
 
 /// Parses "3:800" or "near:0,500,0:200" into (edge id, distance).
@@ -176,16 +167,16 @@ pub fn point(a: &PointArgs) -> Result<(), String> {
     if a.from.len() != 2 {
         return Err(format!("--from: give exactly two edges with distances (got {})", a.from.len()));
     }
-    let part = load(&a.mesh, &a.load)?;
+    let part = a.common.load(&a.mesh)?;
     let (edge_a, d1) = edge_distance(&part, &a.from[0])?;
     let (edge_b, d2) = edge_distance(&part, &a.from[1])?;
     let path = plan(&part, &PlanRequest::Point(PointParams { edge_a, d1, edge_b, d2 }))?;
-    if a.output.output.is_some() {
+    if a.common.output.output.is_some() {
         if let Some(q) = path.points().next() {
             eprintln!("point ({:.4}, {:.4}, {:.4}) on triangle {}", q.p.x, q.p.y, q.p.z, q.face);
         }
     }
-    finish(&part, &path, &a.output, a.krl.as_deref(), &a.robot)
+    a.common.finish(&part, &path)
 }
 
 /// A spiral of constant pitch along the surface around a centre (paper Fig. 9b).
@@ -217,14 +208,7 @@ pub struct SpiralArgs {
     #[command(flatten)]
     pub sample: SampleArgs,
     #[command(flatten)]
-    pub output: OutputArgs,
-    #[command(flatten)]
-    pub load: LoadArgs,
-    /// Also write a KUKA KRL program for the path into this folder (see `mft krl`).
-    #[arg(long, value_name = "DIR")]
-    pub krl: Option<PathBuf>,
-    #[command(flatten)]
-    pub robot: RobotArgs,
+    pub common: PlannerArgs,
 }
 
 pub fn spiral(a: &SpiralArgs) -> Result<(), String> {
@@ -233,7 +217,7 @@ pub fn spiral(a: &SpiralArgs) -> Result<(), String> {
         (None, Some(n)) => Centre::Hole(n),
         (None, None) => return Err("name a centre with --center X,Y,Z or --hole N".into()),
     };
-    let part = load(&a.mesh, &a.load)?;
+    let part = a.common.load(&a.mesh)?;
     let params = SpiralParams {
         centre,
         pitch: a.pitch,
@@ -243,5 +227,5 @@ pub fn spiral(a: &SpiralArgs) -> Result<(), String> {
         tolerance: a.sample.tolerance,
     };
     let path = plan(&part, &PlanRequest::Spiral(params))?;
-    finish(&part, &path, &a.output, a.krl.as_deref(), &a.robot)
+    a.common.finish(&part, &path)
 }

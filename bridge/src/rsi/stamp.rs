@@ -51,6 +51,26 @@ pub fn enable_stamps(socket: &UdpSocket) {
     }
 }
 
+/// The kernel's arrival stamp (SCM_TIMESTAMPNS) among the control messages
+/// that `recvmsg` wrote for `msg`, if there is one.
+#[cfg(target_os = "linux")]
+fn arrival_stamp(msg: &libc::msghdr) -> Option<Stamp> {
+    let mut stamp = None;
+    // SAFETY: walking the control messages the kernel wrote into the
+    // buffer `msg` points to, which outlives `msg`.
+    unsafe {
+        let mut c = libc::CMSG_FIRSTHDR(msg);
+        while !c.is_null() {
+            if (*c).cmsg_level == libc::SOL_SOCKET && (*c).cmsg_type == libc::SCM_TIMESTAMPNS {
+                let ts = std::ptr::read_unaligned(libc::CMSG_DATA(c) as *const libc::timespec);
+                stamp = Some(Stamp(ts.tv_sec as i128 * 1_000_000_000 + ts.tv_nsec as i128));
+            }
+            c = libc::CMSG_NXTHDR(msg, c);
+        }
+    }
+    stamp
+}
+
 /// Receives one datagram with its kernel arrival stamp (now, if none).
 pub fn recv_stamped(socket: &UdpSocket, buf: &mut [u8]) -> std::io::Result<(usize, Stamp)> {
     #[cfg(target_os = "linux")]
@@ -69,18 +89,7 @@ pub fn recv_stamped(socket: &UdpSocket, buf: &mut [u8]) -> std::io::Result<(usiz
         if n < 0 {
             return Err(std::io::Error::last_os_error());
         }
-        let mut stamp = None;
-        // SAFETY: walking the control messages the kernel wrote into `control`.
-        unsafe {
-            let mut c = libc::CMSG_FIRSTHDR(&msg);
-            while !c.is_null() {
-                if (*c).cmsg_level == libc::SOL_SOCKET && (*c).cmsg_type == libc::SCM_TIMESTAMPNS {
-                    let ts = std::ptr::read_unaligned(libc::CMSG_DATA(c) as *const libc::timespec);
-                    stamp = Some(Stamp(ts.tv_sec as i128 * 1_000_000_000 + ts.tv_nsec as i128));
-                }
-                c = libc::CMSG_NXTHDR(&msg, c);
-            }
-        }
+        let stamp = arrival_stamp(&msg);
         Ok((n as usize, stamp.unwrap_or_else(Stamp::now)))
     }
     #[cfg(not(target_os = "linux"))]
@@ -185,18 +194,7 @@ pub fn recv_from_stamped(socket: &UdpSocket, buf: &mut [u8]) -> std::io::Result<
             }
             _ => return Err(std::io::Error::other("datagram from an unknown address family")),
         };
-        let mut stamp = None;
-        // SAFETY: walking the control messages the kernel wrote into `control`.
-        unsafe {
-            let mut c = libc::CMSG_FIRSTHDR(&msg);
-            while !c.is_null() {
-                if (*c).cmsg_level == libc::SOL_SOCKET && (*c).cmsg_type == libc::SCM_TIMESTAMPNS {
-                    let ts = std::ptr::read_unaligned(libc::CMSG_DATA(c) as *const libc::timespec);
-                    stamp = Some(Stamp(ts.tv_sec as i128 * 1_000_000_000 + ts.tv_nsec as i128));
-                }
-                c = libc::CMSG_NXTHDR(&msg, c);
-            }
-        }
+        let stamp = arrival_stamp(&msg);
         Ok((n as usize, from, stamp.unwrap_or_else(Stamp::now)))
     }
     #[cfg(not(target_os = "linux"))]

@@ -188,13 +188,19 @@ pub fn parse_rob(bytes: &[u8]) -> Result<RobTelegram, XmlError> {
         }
         Ok(())
     })?;
-    if root != "Rob" {
-        return Err(XmlError::Root("Rob"));
+    check_root(root, "Rob", seen_ipoc)?;
+    Ok(t)
+}
+
+/// A telegram's root element must be `expected` and it must carry an IPOC.
+fn check_root(root: &str, expected: &'static str, seen_ipoc: bool) -> Result<(), XmlError> {
+    if root != expected {
+        return Err(XmlError::Root(expected));
     }
     if !seen_ipoc {
         return Err(XmlError::NoIpoc);
     }
-    Ok(t)
+    Ok(())
 }
 
 /// Parses a sensor answer `<Sen Type="..">…</Sen>` (used by the simulator).
@@ -218,12 +224,7 @@ pub fn parse_sen(bytes: &[u8]) -> Result<SenTelegram, XmlError> {
         }
         Ok(())
     })?;
-    if root != "Sen" {
-        return Err(XmlError::Root("Sen"));
-    }
-    if !seen_ipoc {
-        return Err(XmlError::NoIpoc);
-    }
+    check_root(root, "Sen", seen_ipoc)?;
     Ok(t)
 }
 

@@ -175,7 +175,8 @@ fn a_planner_refuses_bad_robot_options_before_writing_its_path_file() {
 fn a_planner_refuses_a_bad_cell_or_configuration_before_writing_its_path_file() {
     let d = scratch("early-cell");
     std::fs::write(d.join("cell.json"), cell("KR 5 sixx", 900.0)).unwrap();
-    let mesh = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/meshes/plate_holes.stl");
+    let mesh = mesh_path("plate_holes.stl");
+    let mesh = mesh.to_str().unwrap();
     let cases: [(&[&str], &str); 3] = [
         (&["--cell", "missing.json"], "cell file missing.json: cannot read"),
         (&["--cell", "cell.json"], "cell file cell.json: unknown robot \"KR 5 sixx\""),

@@ -85,16 +85,47 @@ fn writes_src_dat_and_csv() {
     assert!(src.contains("$VEL.CP = 0.0500\r\n"), "speed reaches the program in m/s");
     let csv = std::fs::read_to_string(d.join("out/PLATE.csv")).unwrap();
     let mut lines = csv.lines();
-    assert_eq!(lines.next(), Some("x,y,z,a,b,c,t,v"));
+    assert_eq!(lines.next(), Some("x,y,z,a,b,c,t,v,a1,a2,a3,a4,a5,a6"));
     let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
     let targets = src.lines().filter(|l| l.starts_with("LIN ") || l.starts_with("PTP ")).count();
     assert_eq!(rows.len(), targets);
     assert!(rows.windows(2).all(|w| w[1][6] > w[0][6]), "time rises");
-    assert!(rows.iter().all(|r| r.len() == 8 && r[7] <= 50.0 + 1e-3));
+    assert!(rows.iter().all(|r| r.len() == 14 && r[7] <= 50.0 + 1e-3));
     // The same command again gives the same bytes.
     let before = std::fs::read(d.join("out/PLATE.src")).unwrap();
     run(&d, &["krl", "plate.json", "-o", "out", "--cell", "cell.json", "--csv", "--name", "PLATE", "--speed", "50"]);
     assert_eq!(std::fs::read(d.join("out/PLATE.src")).unwrap(), before);
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// The motion targets of a KRL program, the text between the braces.
+fn targets(src: &str) -> Vec<String> {
+    let target = |l: &str| l.split_once('{').and_then(|(_, t)| t.split_once('}')).map(|(t, _)| t.to_string());
+    src.lines().filter(|l| l.starts_with("LIN ") || l.starts_with("PTP ")).filter_map(target).collect()
+}
+
+#[test]
+fn the_csv_joints_are_the_axes_targets_and_its_poses_the_frame_targets() {
+    let d = plate_and_cell("csv-joints");
+    for (out, extra) in [("axes", Some("--axes")), ("frames", None)] {
+        let mut args = vec!["krl", "plate.json", "-o", out, "--cell", "cell.json", "--csv", "--name", "PLATE"];
+        args.extend(extra);
+        let (code, _, err) = run(&d, &args);
+        assert_eq!(code, 0, "{err}");
+    }
+    let csv = std::fs::read_to_string(d.join("axes/PLATE.csv")).unwrap();
+    assert_eq!(csv, std::fs::read_to_string(d.join("frames/PLATE.csv")).unwrap(), "--axes changes only the KRL");
+    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let axes = targets(&std::fs::read_to_string(d.join("axes/PLATE.src")).unwrap());
+    let frames = targets(&std::fs::read_to_string(d.join("frames/PLATE.src")).unwrap());
+    assert_eq!((axes.len(), frames.len()), (rows.len(), rows.len()));
+    for (i, r) in rows.iter().enumerate() {
+        let joints: Vec<String> = (0..6).map(|k| format!("A{} {}", k + 1, r[8 + k])).collect();
+        assert_eq!(axes[i], joints.join(","), "row {i}: joints");
+        // The frame targets carry S and T on the first PTP only.
+        let pose = format!("X {},Y {},Z {},A {},B {},C {}", r[0], r[1], r[2], r[3], r[4], r[5]);
+        assert!(frames[i].starts_with(&pose), "row {i}: {} is not {pose}", frames[i]);
+    }
     let _ = std::fs::remove_dir_all(&d);
 }
 

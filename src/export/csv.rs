@@ -1,16 +1,18 @@
 //! CSV of the timed toolpath: one row per pose, `x,y,z,a,b,c,t,v` (mm,
-//! degrees, seconds, mm/s) in the robot base frame; and CSV of a path's
+//! degrees, seconds, mm/s) in the robot base frame, then the pose's joints
+//! `a1..a6` (degrees, the solution the KRL writes); and CSV of a path's
 //! points as planned, before it is linked.
 
 use super::fixed;
 use crate::path::Path;
 use crate::robot::RobotProgram;
 
-/// The CSV text with a header line.
+/// The CSV text with a header line: TCP pose, time and speed, then the
+/// joints A1..A6 with 4 decimals (as the KRL's `--axes` targets).
 pub fn write_csv(program: &RobotProgram) -> String {
-    let mut out = String::from("x,y,z,a,b,c,t,v\n");
+    let mut out = String::from("x,y,z,a,b,c,t,v,a1,a2,a3,a4,a5,a6\n");
     for q in &program.poses {
-        let row = [
+        let pose = [
             fixed(q.p.x, 3),
             fixed(q.p.y, 3),
             fixed(q.p.z, 3),
@@ -20,7 +22,10 @@ pub fn write_csv(program: &RobotProgram) -> String {
             fixed(q.t, 4),
             fixed(q.v, 3),
         ];
-        out.push_str(&row.join(","));
+        let joints = q.joints.map(|a| fixed(a, 4));
+        out.push_str(&pose.join(","));
+        out.push(',');
+        out.push_str(&joints.join(","));
         out.push('\n');
     }
     out

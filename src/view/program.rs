@@ -32,7 +32,8 @@ pub struct ProgramView {
     pub summary: ProgramSummary,
     /// `NAME.src`, `NAME.dat`, then a pair per module of a long program.
     pub files: Vec<KrlFile>,
-    /// The timed toolpath as CSV (x, y, z, a, b, c, t, v a pose).
+    /// The timed toolpath as CSV (x, y, z, a, b, c, t, v, then the joints
+    /// a1..a6, a pose).
     pub csv: String,
     /// The linked, timed poses in the robot base frame (what a bridge streams).
     pub toolpath: Toolpath,

@@ -71,7 +71,7 @@ pub struct RobotArgs {
     /// Write targets as joint values (E6AXIS).
     #[arg(long)]
     axes: bool,
-    /// Also write NAME.csv (x,y,z,a,b,c,t,v).
+    /// Also write NAME.csv (x,y,z,a,b,c,t,v, then the joints a1..a6).
     #[arg(long)]
     csv: bool,
     /// Program name, ≤ 24 characters.

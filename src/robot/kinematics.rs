@@ -96,6 +96,35 @@ impl Opw {
         DAffine3 { matrix3: r, translation: self.wrist_centre_of(&t) + r.z_axis * self.c4 }
     }
 
+    /// The frames of the six moving links in the robot base frame, for
+    /// drawing the arm: link `i` turns with axis A`i+1`. Link 1 sits at the
+    /// base origin (z up A1); link 2 at the A2 axis; link 3 at the A3 axis;
+    /// link 4 where A4 begins, `a2` along link 3's x from A3; link 5 at
+    /// the wrist centre; link 6 at the flange (its pose is [`Opw::forward`]).
+    /// In each, the link runs along its z (links 3 and 4 along x then z).
+    pub fn link_frames(&self, q: &Joints) -> [DAffine3; 6] {
+        let t = self.opw_angles(q);
+        let frame = |matrix3: DMat3, translation: DVec3| DAffine3 { matrix3, translation };
+        let r1 = DMat3::from_rotation_z(t[0]);
+        let r2 = r1 * DMat3::from_rotation_y(t[1]);
+        let r3 = r1 * DMat3::from_rotation_y(t[1] + t[2]);
+        let r4 = r3 * DMat3::from_rotation_z(t[3]);
+        let r5 = r4 * DMat3::from_rotation_y(t[4]);
+        let r6 = r5 * DMat3::from_rotation_z(t[5]);
+        let a2 = r1 * DVec3::new(self.a1, self.b, 0.0) + DVec3::new(0.0, 0.0, self.c1);
+        let a3 = a2 + r2 * DVec3::new(0.0, 0.0, self.c2);
+        let a4 = a3 + r3 * DVec3::new(self.a2, 0.0, 0.0);
+        let wrist = a4 + r3 * DVec3::new(0.0, 0.0, self.c3);
+        [
+            frame(r1, DVec3::ZERO),
+            frame(r2, a2),
+            frame(r3, a3),
+            frame(r4, a4),
+            frame(r5, wrist),
+            frame(r6, wrist + r6.z_axis * self.c4),
+        ]
+    }
+
     /// Wrist centre (intersection of A4, A5, A6) for OPW angles.
     fn wrist_centre_of(&self, t: &[f64; 6]) -> DVec3 {
         let arm = DVec3::new(self.a1, self.b, 0.0)
@@ -224,6 +253,22 @@ mod tests {
         assert!((f.translation - expect).length() < 1e-9, "{:?}", f.translation);
         assert!((f.matrix3.z_axis - DVec3::X).length() < 1e-12);
         assert_eq!(robot.status(&[0.0, -90.0, 90.0, 0.0, 10.0, 0.0]), 0b010);
+    }
+
+    #[test]
+    fn the_last_link_frame_is_the_flange_and_the_wrist_centre_is_link_5() {
+        let o = kr16_l6_2().opw;
+        for q in [[0.0, -90.0, 90.0, 0.0, 0.0, 0.0], [31.0, -62.5, 104.0, -75.0, 48.0, 160.0]] {
+            let links = o.link_frames(&q);
+            let flange = o.forward(&q);
+            assert!((links[5].translation - flange.translation).length() < 1e-9);
+            assert!(links[5].matrix3.abs_diff_eq(flange.matrix3, 1e-12));
+            let t = o.opw_angles(&q);
+            assert!((links[4].translation - o.wrist_centre_of(&t)).length() < 1e-9);
+            // The upper arm is c2 long, the forearm hypot(a2, c3).
+            assert!(((links[2].translation - links[1].translation).length() - o.c2).abs() < 1e-9);
+            assert!(((links[4].translation - links[2].translation).length() - o.a2.hypot(o.c3)).abs() < 1e-9);
+        }
     }
 
     #[test]

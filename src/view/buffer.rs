@@ -1,6 +1,6 @@
-//! The GPU buffers of the views: flat `f32` and `u32` arrays. Natively they
+//! The GPU buffers of the views: flat `f32`, `f64` and `u32` arrays. Natively they
 //! serialise as sequences of numbers; through the wasm surface they become
-//! a JS `Float32Array` and `Uint32Array` (one copy out of wasm memory, then
+//! a JS `Float32Array`, `Float64Array` and `Uint32Array` (one copy out of wasm memory, then
 //! transferred between workers, never copied again).
 
 use serde::{Serialize, Serializer};
@@ -10,6 +10,12 @@ use serde::{Serialize, Serializer};
 #[derive(Debug, Clone, Default, PartialEq)]
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(type = "Float32Array"))]
 pub struct F32Buffer(pub Vec<f32>);
+
+/// A flat `f64` buffer (joint angles, times: values a page must read back
+/// exactly). In TypeScript a `Float64Array`.
+#[derive(Debug, Clone, Default, PartialEq)]
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify), tsify(type = "Float64Array"))]
+pub struct F64Buffer(pub Vec<f64>);
 
 /// A flat `u32` buffer (triangle corners, face numbers). In TypeScript a
 /// `Uint32Array`.
@@ -32,6 +38,13 @@ impl Serialize for F32Buffer {
 }
 
 #[cfg(not(target_arch = "wasm32"))]
+impl Serialize for F64Buffer {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        self.0.serialize(s)
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
 impl Serialize for U32Buffer {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         self.0.serialize(s)
@@ -45,6 +58,13 @@ impl Serialize for U32Buffer {
 impl Serialize for F32Buffer {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         serde_wasm_bindgen::preserve::serialize(&js_sys::Float32Array::from(&self.0[..]), s)
+    }
+}
+
+#[cfg(target_arch = "wasm32")]
+impl Serialize for F64Buffer {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        serde_wasm_bindgen::preserve::serialize(&js_sys::Float64Array::from(&self.0[..]), s)
     }
 }
 

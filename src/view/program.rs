@@ -4,6 +4,7 @@
 
 use serde::Serialize;
 
+use super::robot::RobotView;
 use crate::export::krl::KrlFile;
 use crate::path::Toolpath;
 use crate::robot::Program;
@@ -23,6 +24,8 @@ pub struct ProgramSummary {
     pub poses: usize,
     /// Each warning as the user reads it ([`crate::robot::Warning`]).
     pub warnings: Vec<String>,
+    /// The robot in its cell and the program's motion, to animate.
+    pub robot: RobotView,
 }
 
 /// A robot program as the page exports it.
@@ -48,6 +51,7 @@ impl ProgramSummary {
             status: program.solved.status,
             poses: program.solved.poses.len(),
             warnings: program.warnings.iter().map(ToString::to_string).collect(),
+            robot: RobotView::new(program),
         }
     }
 }
@@ -87,6 +91,7 @@ mod tests {
         assert_eq!((s.name.as_str(), s.cycle_time, s.status), (p.name.as_str(), p.solved.cycle_time, p.solved.status));
         assert_eq!(s.poses, p.solved.poses.len());
         assert_eq!(s.warnings, p.warnings.iter().map(ToString::to_string).collect::<Vec<_>>());
+        assert_eq!(s.robot, RobotView::new(&p));
         assert_eq!((&v.files, &v.csv), (&p.files, &p.csv));
         assert_eq!(Some(v.toolpath), p.linked.toolpath);
         assert_eq!(serde_json::to_value(s).unwrap()["cycleTime"], p.solved.cycle_time);

@@ -119,7 +119,9 @@ test("planning draws the passes and the KRL downloads", async () => {
   assert.ok(csv, `plate_holes.csv among ${downloads.slice(shown).map((d) => d.suggestedFilename())}`);
   const rows = (await readFile(await csv.path(), "utf8")).trim().split(/\r?\n/);
   assert.ok(
-    rows.length > 10 && rows.slice(1).every((r) => r.split(",").length === 8),
+    rows.length > 10 &&
+      rows[0] === "x,y,z,a,b,c,t,v,a1,a2,a3,a4,a5,a6" &&
+      rows.slice(1).every((r) => r.split(",").length === 14),
     `CSV rows: ${rows.slice(0, 3).join(" | ")}`,
   );
 });

@@ -4,16 +4,44 @@
 import { KernelClient, Cancelled } from "./kernel-client";
 import { planRequest, programRequest, type UiParams } from "./params";
 import type { Hit, MeshSummary, PathSummary } from "./protocol";
-import type { LoadOptions, PathView, PlanRequest, ProgramRequest, ProgramView, Toolpath } from "../pkg/mft";
+import type { Cell, LoadOptions, PathView, PlanRequest, ProgramRequest, ProgramView, Toolpath } from "../pkg/mft";
 import { SessionStore } from "./session";
 import { baseName } from "./exports";
 import { View } from "./view";
 import { bridgeUrl, BridgePanel, BRIDGE_PANEL_HTML } from "./bridge-panel";
 import { ParamsPanel, type PlanFields } from "./params-panel";
 import { ResultsPanel } from "./results-panel";
+import { Timeline } from "./timeline";
 import { find, fmt, template } from "./template";
 
 export type { PlanFields };
+
+/** The `mft-reach` event's detail, sent after each plan, motion or cell
+ *  change: whether the robot reaches the whole program in the cell, with
+ *  the program's configuration S and pose count, or the library's message. */
+export type ReachSummary =
+  { reachable: true; status: number; poses: number; cycleTime: number } | { reachable: false; message: string };
+
+/** What `robotAt(t)` resolves to: A1..A6 (deg) and the TCP X, Y, Z (mm), A, B, C (deg) in the robot base frame. */
+export interface RobotAt {
+  joints: number[];
+  tcp: number[];
+}
+
+/** A cell with the shape the library reads, or a one-line reason why not. */
+function checkCell(c: unknown): Cell {
+  const o = c as Record<string, unknown> | null;
+  if (!o || typeof o !== "object" || Array.isArray(o))
+    throw new TypeError("cell: expected an object (the JSON that mft krl --cell reads)");
+  if (typeof o.robot !== "string") throw new TypeError("cell: robot must be a robot model name");
+  for (const k of ["base", "part", "tool"] as const) {
+    const f = o[k];
+    if (f === undefined && k === "base") continue;
+    if (!Array.isArray(f) || f.length !== 6 || !f.every((x) => typeof x === "number" && Number.isFinite(x)))
+      throw new TypeError(`cell: ${k} must be 6 finite numbers [X, Y, Z, A, B, C]`);
+  }
+  return structuredClone(o) as unknown as Cell;
+}
 
 type Mode = "edge" | "centre" | "read";
 
@@ -63,12 +91,15 @@ export class MftPlanner extends HTMLElement {
   private pickPoint: [number, number, number] | null = null;
   /** The pending update of the robot program after a motion field changed. */
   private robotTimer = 0;
+  /** The robot cell the program is made in (the library's default until set). */
+  private cellValue: Cell | null = null;
   /** Resolves once the first mesh (session or sample) is in, or failed, and
    *  once the attributes changed since have taken effect. */
   ready: Promise<void> = Promise.resolve();
 
   private readonly form: ParamsPanel;
   private readonly results: ResultsPanel;
+  private readonly timeline: Timeline;
 
   constructor() {
     super();
@@ -93,6 +124,7 @@ export class MftPlanner extends HTMLElement {
       fileName: () => this.name,
       exportKrl: () => this.exportKrl(),
     });
+    this.timeline = new Timeline(this.root, { view: () => this.viewer });
   }
 
   /** The parameters being edited (the parameters panel's). */
@@ -112,6 +144,7 @@ export class MftPlanner extends HTMLElement {
       this.getAttribute("render") === "page" ? "page" : undefined,
     );
     this.viewer = view;
+    view.onTime = (r) => this.timeline.update(r);
     // Display buffers go from the planning worker straight to the view.
     this.client = new KernelClient(
       () => new Worker(new URL("./kernel-worker.ts", import.meta.url), { type: "module" }),
@@ -121,6 +154,7 @@ export class MftPlanner extends HTMLElement {
     this.bind();
     this.form.bind();
     this.results.bind();
+    this.timeline.bind();
     this.startBridgePanel();
     this.ready = this.boot();
   }
@@ -154,7 +188,9 @@ export class MftPlanner extends HTMLElement {
 
   private async boot(): Promise<void> {
     try {
-      this.form.setDefaults(await this.client!.defaults());
+      const defaults = await this.client!.defaults();
+      this.cellValue ??= defaults.program.cell ?? null;
+      this.form.setDefaults(defaults);
       this.form.sync();
     } catch (e) {
       this.fail("start", e);
@@ -231,6 +267,33 @@ export class MftPlanner extends HTMLElement {
   async exportKrl(): Promise<ProgramView> {
     if (!this.path) throw new Error("no plan yet: plan a path before exporting KRL");
     return this.client!.program(this.programRequest());
+  }
+
+  /** The robot's joints and TCP at path time t of the current program
+   *  (interpolated between poses; at a pose's time, that pose's). */
+  async robotAt(t: number): Promise<RobotAt> {
+    if (!Number.isFinite(t)) throw new TypeError(`robotAt: t must be a number of seconds, got ${String(t)}`);
+    const { joints, tcp } = await this.viewer!.robotAt(t);
+    return { joints, tcp };
+  }
+
+  /** Moves the timeline, and the drawn robot, to path time t (clamped to the program); resolves once drawn. */
+  async seek(t: number): Promise<void> {
+    if (!Number.isFinite(t)) throw new TypeError(`seek: t must be a number of seconds, got ${String(t)}`);
+    await this.viewer!.seek(t);
+  }
+
+  /** The robot cell (the JSON that `mft krl --cell` reads): a copy. */
+  get cell(): Cell | null {
+    return this.cellValue && structuredClone(this.cellValue);
+  }
+
+  /** Sets the cell: the robot program and the view follow (an \`mft-reach\`
+   *  event tells whether the robot reaches it). A value of the wrong shape
+   *  throws and changes nothing. */
+  set cell(value: Cell) {
+    this.cellValue = checkCell(value);
+    void this.updateRobot();
   }
 
   /** What the page shows of the current path: its kind and figures (null before a plan). */
@@ -396,6 +459,7 @@ export class MftPlanner extends HTMLElement {
 
   private setPath(path: MftPlanner["path"]): void {
     this.path = path;
+    this.viewer?.setRobot(null);
     this.results.robot = null;
     this.results.robotError = null;
     this.showResult();
@@ -431,7 +495,7 @@ export class MftPlanner extends HTMLElement {
   }
 
   private programRequest(): ProgramRequest {
-    return programRequest(this.params, baseName(this.name));
+    return { ...programRequest(this.params, baseName(this.name)), cell: this.cellValue ?? undefined };
   }
 
   /** Links, times and solves the plan for the robot (in the worker): cycle time and robot warnings. */
@@ -440,13 +504,22 @@ export class MftPlanner extends HTMLElement {
     this.results.robot = null;
     this.results.robotError = null;
     if (!path) return;
+    let reach: ReachSummary;
     try {
-      const summary = await this.client!.programSummary(this.programRequest());
-      if (this.path === path) this.results.robot = summary;
+      const { robot, ...summary } = await this.client!.programSummary(this.programRequest());
+      if (this.path !== path) return;
+      this.results.robot = summary;
+      this.viewer!.setRobot(robot);
+      reach = { reachable: true, status: summary.status, poses: summary.poses, cycleTime: summary.cycleTime };
     } catch (e) {
-      if (this.path === path) this.results.robotError = e instanceof Error ? e.message : String(e);
+      if (this.path !== path) return;
+      const message = e instanceof Error ? e.message : String(e);
+      this.results.robotError = message;
+      this.viewer!.setRobot(null);
+      reach = { reachable: false, message };
     }
     this.showResult();
+    this.emit("mft-reach", reach);
   }
 
   // ---- picking ------------------------------------------------------------
@@ -524,6 +597,8 @@ export class MftPlanner extends HTMLElement {
     this.$(".message .close").addEventListener("click", () => this.hideMessage());
     for (const c of [".show-normals", ".show-frames"])
       this.$(c).addEventListener("change", () => this.viewer?.showPath(this.showFlags()));
+    const reach = this.$<HTMLInputElement>(".show-reach");
+    reach.addEventListener("change", () => this.viewer?.showReach(reach.checked));
   }
 
   private setMode(m: Mode): void {

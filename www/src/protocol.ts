@@ -13,6 +13,7 @@ import type {
   ProgramRequest,
   ProgramSummary,
   ProgramView,
+  RobotView,
 } from "../pkg/mft";
 
 /** The part as the page keeps it: everything but the drawn buffers (the view has them). */
@@ -135,6 +136,15 @@ export type ViewRequest =
   | { op: "setPath"; path: PathView | null; show: ShowFlags }
   /** The path given last, drawn again with these glyphs, or hidden (null). */
   | { op: "showPath"; show: ShowFlags | null }
+  /** The robot of the current program (null: none); the timeline goes to its start. */
+  | { op: "setRobot"; robot: RobotView | null }
+  /** The timeline: to path time t (answered with the state there when `id` is given), play at `speed`, pause. */
+  | { op: "seek"; t: number; id?: number }
+  | { op: "play"; speed: number }
+  | { op: "pause" }
+  | { op: "showReach"; on: boolean }
+  /** The robot's state at t, the timeline left where it is. */
+  | { op: "robotAt"; id: number; t: number }
   | { op: "screenOf"; id: number; p: Vec3 }
   | { op: "pixels"; id: number; points: { x: number; y: number }[] }
   | { op: "info"; id: number }
@@ -146,7 +156,18 @@ export type ViewReply =
   | { type: "placed"; xy: number[] }
   | { type: "answer"; id: number; value: unknown }
   | { type: "probe"; ok: boolean; message?: string }
+  /** The timeline after each move (every drawn frame while it plays); null state: no robot. */
+  | { type: "time"; state: RobotState | null; end: number; playing: boolean }
   | { type: "error"; id?: number; message: string };
+
+/** The robot at a path time (`planner.robotAt`): the pose at or before t,
+ *  A1..A6 (deg) and the TCP X, Y, Z, A, B, C in the robot base frame. */
+export interface RobotState {
+  t: number;
+  pose: number;
+  joints: number[];
+  tcp: number[];
+}
 
 /** The typed arrays inside a value, to transfer instead of copy. */
 export function buffers(value: unknown, out: Transferable[] = []): Transferable[] {

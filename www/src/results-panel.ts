@@ -23,7 +23,7 @@ export interface ResultsHost {
 
 export class ResultsPanel extends Panel<ResultsHost> {
   /** The current plan's robot program (cycle time, poses, warnings), or why there is none. */
-  robot: ProgramSummary | null = null;
+  robot: Omit<ProgramSummary, "robot"> | null = null;
   robotError: string | null = null;
 
   /** Listens to the Export buttons (after the markup is made). */

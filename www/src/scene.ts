@@ -1,5 +1,7 @@
 // The WebGL scene (three.js): the shaded part, boundary loops, numbered edges,
-// passes as lines, normals and tool frames on demand, and picking; driven by
+// passes as lines, normals and tool frames on demand, the robot in its cell
+// (robot-scene.ts: the part's frame is the scene's, the robot placed in it),
+// and picking; driven by
 // the view server (view-server.ts) in the render worker or on the page.
 import * as THREE from "three";
 import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
@@ -7,8 +9,9 @@ import { LineSegments2 } from "three/examples/jsm/lines/LineSegments2.js";
 import { LineSegmentsGeometry } from "three/examples/jsm/lines/LineSegmentsGeometry.js";
 import { LineMaterial } from "three/examples/jsm/lines/LineMaterial.js";
 import { EDGE_COLOURS } from "./protocol";
-import type { Hit, MeshShape, ShowFlags, Vec3, ViewSize } from "./protocol";
-import type { PathView } from "../pkg/mft";
+import type { Hit, MeshShape, RobotState, ShowFlags, Vec3, ViewSize } from "./protocol";
+import type { PathView, RobotView } from "../pkg/mft";
+import { RobotModel } from "./robot-scene";
 
 /** Most pass segments drawn as wide lines. */
 const FAT_LINE_SEGMENTS = 3000;
@@ -48,6 +51,10 @@ export class Scene {
   private selected: { edge: number | null; edgeB: number | null } = { edge: null, edgeB: null };
   private passMaterial = new LineMaterial({ vertexColors: true, linewidth: 2.5, worldUnits: false });
   private thinPassMaterial = new THREE.LineBasicMaterial({ vertexColors: true });
+  private robot: RobotModel | null = null;
+  /** Whether the view has been framed on part and robot since the part came. */
+  private robotFitted = false;
+  private reachShown = false;
 
   constructor(
     canvas: HTMLCanvasElement | OffscreenCanvas,
@@ -60,7 +67,13 @@ export class Scene {
     this.camera.up.set(0, 0, 1);
     this.controls = new OrbitControls(this.camera, surface as HTMLElement);
     this.controls.addEventListener("change", () => this.request());
-    this.controls.addEventListener("start", () => (this.moved = true));
+    // Moved by the user: a drag or wheel that turned the camera (a click does not).
+    let active = false;
+    this.controls.addEventListener("start", () => (active = true));
+    this.controls.addEventListener("end", () => (active = false));
+    this.controls.addEventListener("change", () => {
+      if (active) this.moved = true;
+    });
     this.world.add(new THREE.HemisphereLight(0xffffff, 0x667788, 1.6));
     const sun = new THREE.DirectionalLight(0xffffff, 1.6);
     sun.position.set(0.3, 0.4, 1);
@@ -131,6 +144,9 @@ export class Scene {
   }
 
   setMesh(m: MeshShape): void {
+    this.setRobot(null);
+    this.robotFitted = false;
+    this.side.set(0.35, -1.0, 1.1);
     this.clear(this.part);
     this.clear(this.pathGroup);
     this.clear(this.marks);
@@ -303,20 +319,64 @@ export class Scene {
     return s;
   }
 
+  /** The robot of a program (null: none). The first robot after a part
+   *  frames part and robot together, unless the user has moved the view. */
+  setRobot(view: RobotView | null): void {
+    if (this.robot) {
+      this.world.remove(this.robot.group);
+      this.robot.dispose();
+      this.robot = null;
+    }
+    if (view && view.times.length > 0) {
+      this.robot = new RobotModel(view);
+      this.robot.showReach(this.reachShown);
+      this.world.add(this.robot.group);
+      if (!this.robotFitted && !this.moved) {
+        // Part and robot from the part's side away from the robot, so the
+        // arm reaches over the part toward the camera, not in front of it.
+        const box = this.robot.box();
+        const part = this.fitted ?? box;
+        const away = part.getCenter(new THREE.Vector3()).sub(this.robot.group.position).setZ(0);
+        if (away.lengthSq() > 1e-6) {
+          away.normalize();
+          this.side = new THREE.Vector3(away.y * 0.35, -away.x * 0.35, 0).add(away).setZ(1.1);
+        }
+        this.fit(box.union(part));
+      }
+      this.robotFitted = true;
+    }
+    this.request();
+  }
+
+  /** Moves the robot to path time t; its state there (null without a robot). */
+  setRobotTime(t: number): RobotState | null {
+    const state = this.robot?.setTime(t) ?? null;
+    this.request();
+    return state;
+  }
+
+  showReach(on: boolean): void {
+    this.reachShown = on;
+    this.robot?.showReach(on);
+    this.request();
+  }
+
   private fitted: THREE.Box3 | null = null;
   private moved = false;
+  /** Where the camera looks from, relative to the framed box's centre. */
+  private side = new THREE.Vector3(0.35, -1.0, 1.1);
 
   /** Frames the box from above the front, whatever the aspect ratio. */
   private fit(box: THREE.Box3): void {
     this.fitted = box;
     this.moved = false;
     const c = box.getCenter(new THREE.Vector3());
-    const r = this.size;
+    const r = box.getBoundingSphere(new THREE.Sphere()).radius || this.size;
     const vfov = THREE.MathUtils.degToRad(this.camera.fov);
     const hfov = 2 * Math.atan(Math.tan(vfov / 2) * this.camera.aspect);
     const dist = (r * 1.08) / Math.sin(Math.min(vfov, hfov) / 2);
     this.controls.target.copy(c);
-    this.camera.position.copy(c).add(new THREE.Vector3(0.35, -1.0, 1.1).setLength(dist));
+    this.camera.position.copy(c).add(this.side.clone().setLength(dist));
     this.camera.near = r / 100;
     this.camera.far = r * 100;
     this.camera.updateProjectionMatrix();

@@ -39,6 +39,16 @@ button:disabled { opacity: .5; cursor: default; }
 .readout { position: absolute; left: 8px; bottom: 8px; background: rgba(255,255,255,.92); border: 1px solid var(--line);
   border-radius: 6px; padding: 2px 8px; font: 12px ui-monospace, monospace; }
 .readout:empty { display: none; }
+.view.has-robot .readout { bottom: 80px; }
+.timeline { position: absolute; left: 8px; right: 8px; bottom: 8px; display: grid; gap: 2px 8px; align-items: center;
+  grid-template-columns: auto minmax(0, 1fr) auto auto; background: rgba(255,255,255,.92); border: 1px solid var(--line);
+  border-radius: 8px; padding: 4px 8px; font-size: 12px; }
+.timeline .play { min-height: 26px; min-width: 36px; justify-content: center; }
+.timeline .scrub { width: 100%; }
+.timeline .speed { width: auto; }
+.timeline .clock { font: 12px ui-monospace, monospace; white-space: nowrap; }
+.timeline .pose, .timeline .joints { grid-column: 1 / -1; font: 12px ui-monospace, monospace; white-space: nowrap;
+  overflow: hidden; text-overflow: ellipsis; }
 .drop { position: absolute; inset: 0; display: none; place-items: center; background: rgba(11,99,196,.12);
   border: 3px dashed var(--accent); font-size: 18px; font-weight: 600; color: var(--accent); }
 .view.dragging .drop { display: grid; }

@@ -1,5 +1,5 @@
 // The shadow root's markup: the header, the view with its pick modes, and
-// the side panel's sections (Part, Plan, Show, Result, Export); the helpers
+// the robot's timeline under it, the side panel's sections (Part, Plan, Show, Result, Export); the helpers
 // that write markup and numbers into it, and what every panel has (Panel).
 import { CSS } from "./styles";
 import { FIELDS, type Field } from "./params";
@@ -74,6 +74,14 @@ export function template(): string {
     <div class="readout" aria-live="polite"></div>
     <div class="drop">Drop the mesh to open it</div>
     <div class="message" role="alert" hidden><span class="text"></span><button class="close" aria-label="Dismiss">✕</button></div>
+    <div class="timeline" role="group" aria-label="Robot program timeline" hidden>
+      <button class="play" aria-label="Play" title="Play or pause the robot program">▶</button>
+      <input type="range" class="scrub" min="0" max="0" step="any" value="0" aria-label="Path time" title="Path time: drag to move the robot">
+      <select class="speed" aria-label="Playback speed" title="Playback speed"><option value="1">×1</option>
+        <option value="10" selected>×10</option><option value="100">×100</option></select>
+      <span class="clock" aria-live="off"></span>
+      <div class="pose"></div><div class="joints"></div>
+    </div>
   </main>
   <aside class="panel">
     <section class="part-info"><h2>Part</h2><dl class="part-stats"></dl>
@@ -104,6 +112,7 @@ export function template(): string {
     <section class="toggles"><h2>Show</h2>
       <label><input type="checkbox" class="show-normals"> Normals</label>
       <label><input type="checkbox" class="show-frames"> Tool frames (T red, V green, N blue)</label>
+      <label><input type="checkbox" class="show-reach"> Reach envelope (wrist centre)</label>
     </section>
     <section><h2>Result</h2><dl class="result"><dt>No plan yet</dt><dd></dd></dl>
       <ul class="warnings" aria-label="Warnings"></ul></section>

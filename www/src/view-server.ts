@@ -1,9 +1,15 @@
 // The view's message handler: runs the scene (scene.ts) for the page's View
-// (view.ts), in the render worker (render-worker.ts) or on the page itself.
+// (view.ts), in the render worker (render-worker.ts) or on the page itself,
+// and the robot's timeline (play, pause, seek), which moves the drawn robot
+// here and tells the page the time, pose and joints after each move.
 import { EventSurface } from "./event-surface";
 import { Scene, type SceneOutput } from "./scene";
 import type { DisplayMessage, MeshShape, ViewReply, ViewRequest } from "./protocol";
-import type { PathView } from "../pkg/mft";
+import { robotState } from "./robot-scene";
+import type { PathView, RobotView } from "../pkg/mft";
+
+const nextFrame: (f: () => void) => number =
+  typeof requestAnimationFrame === "function" ? (f) => requestAnimationFrame(f) : (f) => setTimeout(f, 16);
 
 /** Whether WebGL2 (which three.js needs) works here on an OffscreenCanvas. */
 function probe(): ViewReply {
@@ -34,6 +40,11 @@ export class ViewServer {
   private waiting = new Map<number, (m: MeshShape) => void>();
   /** The path given last (drawn or hidden). */
   private path: PathView | null = null;
+  /** The robot given last, and its timeline: path time, playing speed (0: paused). */
+  private robot: RobotView | null = null;
+  private t = 0;
+  private speed = 0;
+  private playing = 0;
 
   constructor(private readonly post: (r: ViewReply) => void) {}
 
@@ -41,7 +52,10 @@ export class ViewServer {
     if (req.op === "port") return this.attach(req.port);
     if (req.op === "probe") return this.post(probe());
     // The caller waiting on an answer (if any) gets the error.
-    const id = req.op === "screenOf" || req.op === "pixels" || req.op === "info" ? req.id : undefined;
+    const id =
+      req.op === "screenOf" || req.op === "pixels" || req.op === "info" || req.op === "robotAt" || req.op === "seek"
+        ? req.id
+        : undefined;
     this.queue = this.queue
       .then(() => this.handle(req))
       .catch((e: unknown) =>
@@ -94,6 +108,28 @@ export class ViewServer {
         return v.setPath(req.path, req.show);
       case "showPath":
         return v.setPath(req.show && this.path, req.show ?? { normals: false, frames: false });
+      case "setRobot":
+        this.robot = req.robot;
+        this.speed = 0;
+        v.setRobot(req.robot);
+        this.moveTo(v, req.robot?.times[0] ?? 0);
+        return;
+      case "seek": {
+        const state = this.moveTo(v, req.t);
+        if (req.id !== undefined) this.post({ type: "answer", id: req.id, value: state });
+        return;
+      }
+      case "play":
+        return this.play(v, req.speed);
+      case "pause":
+        this.speed = 0;
+        this.moveTo(v, this.t);
+        return;
+      case "showReach":
+        return v.showReach(req.on);
+      case "robotAt":
+        if (!this.robot) throw new Error("no robot program: plan a path the robot reaches first");
+        return this.post({ type: "answer", id: req.id, value: robotState(this.robot, req.t) });
       case "screenOf":
         return this.post({ type: "answer", id: req.id, value: v.screenOf(req.p) });
       case "pixels":
@@ -106,6 +142,37 @@ export class ViewServer {
         this.scene = null;
         return;
     }
+  }
+
+  /** Moves the robot to path time t and tells the page. */
+  private moveTo(v: Scene, t: number): ReturnType<Scene["setRobotTime"]> {
+    const state = v.setRobotTime(t);
+    this.t = state?.t ?? 0;
+    const end = this.robot?.times[this.robot.times.length - 1] ?? 0;
+    this.post({ type: "time", state, end, playing: this.speed > 0 });
+    return state;
+  }
+
+  /** Plays from the current time (from the start when at the end) at `speed` times real time, a move a frame. */
+  private play(v: Scene, speed: number): void {
+    const r = this.robot;
+    if (!r || r.times.length === 0) return;
+    const end = r.times[r.times.length - 1]!;
+    if (this.t >= end) this.t = r.times[0]!;
+    const run = ++this.playing;
+    this.speed = speed;
+    let last = performance.now();
+    const tick = () => {
+      if (run !== this.playing || this.speed === 0 || this.robot !== r || !this.scene) return;
+      const now = performance.now();
+      const t = Math.min(end, this.t + ((now - last) / 1000) * this.speed);
+      last = now;
+      if (t >= end) this.speed = 0;
+      this.moveTo(v, t);
+      if (this.speed > 0) nextFrame(tick);
+    };
+    this.moveTo(v, this.t);
+    nextFrame(tick);
   }
 
   private init(req: Extract<ViewRequest, { op: "init" }>): void {

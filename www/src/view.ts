@@ -6,8 +6,21 @@
 // the same view server runs on the page, loaded on demand. Requests wait until that is decided.
 import { dropThreeGlobal } from "./guard";
 import { buffers, EDGE_COLOURS } from "./protocol";
-import type { Answers, Hit, MeshSummary, ShowFlags, Vec3, ViewReply, ViewRequest, ViewSize } from "./protocol";
-import type { PathView } from "../pkg/mft";
+import type {
+  Answers,
+  Hit,
+  MeshSummary,
+  RobotState,
+  ShowFlags,
+  Vec3,
+  ViewReply,
+  ViewRequest,
+  ViewSize,
+} from "./protocol";
+import type { PathView, RobotView } from "../pkg/mft";
+
+/** The timeline as the view reports it after each move. */
+export type TimeReport = Extract<ViewReply, { type: "time" }>;
 import type { ViewServer } from "./view-server";
 
 export type Thread = "worker" | "page";
@@ -31,6 +44,8 @@ export class View {
   private nextAsk = 1;
   private resizeObserver: ResizeObserver;
   private undo: (() => void)[] = [];
+  /** Called after each move of the robot's timeline (each frame while it plays). */
+  onTime: ((r: TimeReport) => void) | null = null;
 
   constructor(
     private readonly host: HTMLElement,
@@ -121,6 +136,8 @@ export class View {
       }
       case "probe":
         return;
+      case "time":
+        return this.onTime?.(r);
       case "error":
         // A request that failed fails its caller; others are reported.
         if (r.id !== undefined && this.asks.has(r.id)) {
@@ -270,6 +287,35 @@ export class View {
   /** Draws the path given last again with these glyphs, or hides it (null). */
   showPath(show: ShowFlags | null): void {
     this.send({ op: "showPath", show });
+  }
+
+  /** Draws the robot of a program (null: none), the timeline at its start.
+   *  Its buffers go to the view (transferred). */
+  setRobot(robot: RobotView | null): void {
+    this.send({ op: "setRobot", robot }, buffers(robot));
+  }
+
+  /** Moves the timeline (and the drawn robot) to path time t; resolves to the robot's state there once drawn. */
+  seek(t: number): Promise<RobotState | null> {
+    return this.ask((id) => ({ op: "seek", id, t }));
+  }
+
+  /** Plays the timeline at `speed` times real time. */
+  play(speed: number): void {
+    this.send({ op: "play", speed });
+  }
+
+  pause(): void {
+    this.send({ op: "pause" });
+  }
+
+  showReach(on: boolean): void {
+    this.send({ op: "showReach", on });
+  }
+
+  /** The robot's state at path time t (the timeline stays). */
+  robotAt(t: number): Promise<RobotState> {
+    return this.ask((id) => ({ op: "robotAt", id, t }));
   }
 
   /** Screen position (CSS px in the canvas) of a model point, once the view

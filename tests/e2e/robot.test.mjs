@@ -1,0 +1,277 @@
+// The robot in the view and its timeline: robotAt(t) against the CLI's CSV
+// joints for the winglet raster from edge #1, the drawn arm moving with the
+// timeline (screenshots at three times go to test-results/), playing the
+// whole program at x100 while orbiting with no main-thread task over
+// 100 ms, and the robot view working offline.
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import { execFileSync } from "node:child_process";
+import { existsSync } from "node:fs";
+import { mkdtemp, readFile } from "node:fs/promises";
+import { tmpdir } from "node:os";
+import { join } from "node:path";
+import {
+  launch,
+  serve,
+  openPage,
+  waitStatus,
+  meshPath,
+  repo,
+  results,
+  canvasPixels,
+  assertLongTasksRecorded,
+  shadowText,
+} from "./harness.mjs";
+
+const cli = join(repo, "target/release/mft");
+let browser, server, context, page, errors, dir;
+
+before(async () => {
+  assert.ok(existsSync(cli), `${cli} missing: cargo build --release --bin mft`);
+  dir = await mkdtemp(join(tmpdir(), "mft-robot-"));
+  const mesh = meshPath("winglet_holes.stl");
+  execFileSync(cli, ["raster", mesh, "--edge", "1", "--step", "29.4", "-o", join(dir, "path.json")]);
+  execFileSync(cli, [
+    "krl",
+    join(dir, "path.json"),
+    "--mesh",
+    mesh,
+    "--name",
+    "winglet_holes",
+    "--csv",
+    "-o",
+    join(dir, "krl"),
+  ]);
+  server = await serve();
+  browser = await launch();
+  context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  ({ page, errors } = await openPage(context, server.url));
+  await waitStatus(page, /Loaded winglet_holes\.stl/);
+});
+
+after(async () => {
+  await browser?.close();
+  await server?.close();
+});
+
+/** Plans the winglet raster from edge #1 (the CLI's request) and waits for the robot's timeline. */
+async function planWinglet() {
+  const reach = page.evaluate(
+    () =>
+      new Promise((done) =>
+        document.querySelector("mft-planner").addEventListener("mft-reach", (e) => done(e.detail), { once: true }),
+      ),
+  );
+  await page.evaluate(() => document.querySelector("mft-planner").plan({ kind: "raster", edge: 1, step: 29.4 }));
+  await page.waitForFunction(() => !document.querySelector("mft-planner").shadowRoot.querySelector(".timeline").hidden);
+  return reach;
+}
+
+test(
+  "robotAt at every pose time is the CLI's CSV joints (0.001 deg) and pose (0.01 mm)",
+  { timeout: 300000 },
+  async () => {
+    const reach = await planWinglet();
+    assert.equal(reach.reachable, true, JSON.stringify(reach));
+    const pageJson = await page.evaluate(() => document.querySelector("mft-planner").pathJson());
+    assert.equal(pageJson, (await readFile(join(dir, "path.json"), "utf8")).trim(), "the page planned the CLI's path");
+    const csv = await readFile(join(dir, "krl", "winglet_holes.csv"), "utf8");
+    const [header, ...lines] = csv.trim().split("\n");
+    assert.equal(header, "x,y,z,a,b,c,t,v,a1,a2,a3,a4,a5,a6");
+    const rows = lines.map((l) => l.split(",").map(Number));
+    assert.equal(reach.poses, rows.length, "the mft-reach event counts the program's poses");
+    // The exact pose times (the CSV's have 4 decimals) from the page's own program, and robotAt at each.
+    const got = await page.evaluate(async () => {
+      const el = document.querySelector("mft-planner");
+      const program = await el.exportKrl();
+      const times = program.toolpath.poses.map((p) => p.t);
+      const at = [];
+      for (let i = 0; i < times.length; i += 500)
+        at.push(...(await Promise.all(times.slice(i, i + 500).map((t) => el.robotAt(t)))));
+      return { csv: program.csv, times, at };
+    });
+    assert.equal(got.csv, csv, "the page's CSV export is the CLI's, byte for byte");
+    assert.equal(got.at.length, rows.length);
+    let worstJoint = 0;
+    let worstTcp = 0;
+    let worstAngle = 0;
+    got.at.forEach(({ joints, tcp }, i) => {
+      const r = rows[i];
+      assert.ok(Math.abs(Number(got.times[i].toFixed(4)) - r[6]) < 1e-9, `pose ${i}: time ${got.times[i]} vs ${r[6]}`);
+      for (let k = 0; k < 6; k++) worstJoint = Math.max(worstJoint, Math.abs(joints[k] - r[8 + k]));
+      worstTcp = Math.max(worstTcp, Math.hypot(tcp[0] - r[0], tcp[1] - r[1], tcp[2] - r[2]));
+      for (let k = 3; k < 6; k++) {
+        const d = Math.abs(((((tcp[k] - r[k] + 180) % 360) + 360) % 360) - 180);
+        worstAngle = Math.max(worstAngle, d);
+      }
+    });
+    assert.ok(worstJoint <= 0.001, `joints within 0.001 deg of the CSV's: worst ${worstJoint}`);
+    assert.ok(worstTcp <= 0.01, `TCP within 0.01 mm of the CSV's: worst ${worstTcp}`);
+    assert.ok(worstAngle <= 0.001, `TCP A, B, C within 0.001 deg of the CSV's: worst ${worstAngle}`);
+    // Between two poses robotAt lies between them.
+    const mid = await page.evaluate(
+      (t) => document.querySelector("mft-planner").robotAt(t),
+      (got.times[100] + got.times[101]) / 2,
+    );
+    for (let k = 0; k < 6; k++) {
+      const [a, b] = [rows[100][8 + k], rows[101][8 + k]];
+      assert.ok(
+        mid.joints[k] >= Math.min(a, b) - 1e-3 && mid.joints[k] <= Math.max(a, b) + 1e-3,
+        `A${k + 1} between poses`,
+      );
+    }
+    assert.deepEqual(errors, []);
+  },
+);
+
+/** The KUKA rotation Rz(A)·Ry(B)·Rx(C) (degrees) as rows. */
+function rotation([a, b, c]) {
+  const [ca, sa, cb, sb, cc, sc] = [a, a, b, b, c, c].map((v, i) => (i % 2 ? Math.sin : Math.cos)((v * Math.PI) / 180));
+  return [
+    [ca * cb, ca * sb * sc - sa * cc, ca * sb * cc + sa * sc],
+    [sa * cb, sa * sb * sc + ca * cc, sa * sb * cc - ca * sc],
+    [-sb, cb * sc, cb * cc],
+  ];
+}
+
+/** A point of the robot base frame in the part's frame (the view's): part⁻¹ · base · p. */
+function baseToPart(cell, p) {
+  const base = cell.base ?? [0, 0, 0, 0, 0, 0];
+  const rb = rotation(base.slice(3));
+  const w = [0, 1, 2].map((i) => base[i] + rb[i][0] * p[0] + rb[i][1] * p[1] + rb[i][2] * p[2]);
+  const rp = rotation(cell.part.slice(3));
+  const d = [0, 1, 2].map((i) => w[i] - cell.part[i]);
+  return [0, 1, 2].map((j) => rp[0][j] * d[0] + rp[1][j] * d[1] + rp[2][j] * d[2]);
+}
+
+/** RGB at a grid of the canvas (every 10 CSS px), to compare drawn frames. */
+async function grid() {
+  const box = await page.locator("mft-planner").locator("canvas").boundingBox();
+  const points = [];
+  for (let y = 5; y < box.height; y += 10) for (let x = 5; x < box.width; x += 10) points.push({ x, y });
+  const rgb = (await canvasPixels(page, points)).map((w) => w.slice(16, 19));
+  return rgb.map((c, i) => ({ ...points[i], c, key: c.join(",") }));
+}
+
+const differ = (a, b) => a.filter((p, i) => p.key !== b[i].key).length;
+
+/** The centre of the arm's orange on the grid, and how many grid points show it. */
+function arm(frame) {
+  const orange = frame.filter(({ c: [r, g, b] }) => r > 140 && g > 50 && g < 170 && b < 70 && r - g > 60);
+  const n = orange.length || 1;
+  return {
+    count: orange.length,
+    x: orange.reduce((s, p) => s + p.x, 0) / n,
+    y: orange.reduce((s, p) => s + p.y, 0) / n,
+  };
+}
+
+test(
+  "the robot draws: the timeline moves the arm, part and passes stay; three screenshots",
+  { timeout: 120000 },
+  async () => {
+    const el = page.locator("mft-planner");
+    const { cell, end } = await page.evaluate(() => {
+      const p = document.querySelector("mft-planner");
+      return { cell: p.cell, end: Number(p.shadowRoot.querySelector(".timeline .scrub").max) };
+    });
+    assert.ok(end > 100, `the winglet program runs ${end} s`);
+    const times = [0, end / 2, end];
+    const frames = [];
+    const spots = [];
+    for (const [k, t] of times.entries()) {
+      await page.evaluate((s) => document.querySelector("mft-planner").seek(s), t);
+      const { tcp } = await page.evaluate((s) => document.querySelector("mft-planner").robotAt(s), t);
+      spots.push(
+        await page.evaluate((p) => document.querySelector("mft-planner").viewer.screenOf(p), baseToPart(cell, tcp)),
+      );
+      frames.push(await grid());
+      const box = await el.locator("canvas").boundingBox();
+      await page.screenshot({ path: join(results, `robot-${k}-t${Math.round(t)}.png`), clip: box });
+      if (k === 1)
+        assert.match(
+          await shadowText(page, ".timeline .clock"),
+          new RegExp(`^${Math.floor(t)}`),
+          "the clock shows the time",
+        );
+    }
+    const arms = frames.map(arm);
+    for (const a of arms) assert.ok(a.count > 30, `the arm is drawn: ${a.count} orange grid points`);
+    for (const [i, j] of [
+      [0, 1],
+      [1, 2],
+      [0, 2],
+    ]) {
+      const tcp = Math.hypot(spots[i].x - spots[j].x, spots[i].y - spots[j].y);
+      assert.ok(tcp > 30, `the TCP at ${times[i]} s and ${times[j]} s is ${tcp} px apart on the screen`);
+      const moved = Math.hypot(arms[i].x - arms[j].x, arms[i].y - arms[j].y);
+      assert.ok(moved > 10, `the drawn arm at ${times[i]} s and ${times[j]} s: its centre ${moved} px apart`);
+      assert.ok(differ(frames[i], frames[j]) > 50, `the frames at ${times[i]} s and ${times[j]} s differ`);
+    }
+    // Back at the start the frame is the first one again: only the robot (and its trace) moved.
+    await page.evaluate(() => document.querySelector("mft-planner").seek(0));
+    assert.equal(differ(await grid(), frames[0]), 0, "part and passes unchanged by the timeline");
+    // The joints and pose are shown.
+    assert.match(await shadowText(page, ".timeline .joints"), /^A1 -?[\d.,]+ {2}A2/);
+    assert.match(await shadowText(page, ".timeline .pose"), /^pose 0 {2}X /);
+  },
+);
+
+test(
+  "playing the whole program at x100 while orbiting keeps main-thread tasks under 100 ms",
+  { timeout: 180000 },
+  async () => {
+    await assertLongTasksRecorded(page);
+    const since = await page.evaluate(() => performance.now());
+    const el = page.locator("mft-planner");
+    await el.locator(".timeline .speed").selectOption("100");
+    await el.locator(".timeline .play").click();
+    const playing = () =>
+      document.querySelector("mft-planner").shadowRoot.querySelector(".timeline .play").textContent !== "▶";
+    await page.waitForFunction(playing);
+    const box = await el.locator("canvas").boundingBox();
+    const [x, y] = [box.x + box.width / 2, box.y + box.height / 3];
+    const t0 = Date.now();
+    let orbits = 0;
+    while (await page.evaluate(playing)) {
+      assert.ok(Date.now() - t0 < 60000, "the program plays to its end within 60 s at x100");
+      await page.mouse.move(x, y);
+      await page.mouse.down();
+      await page.mouse.move(x + (orbits % 2 ? -90 : 90), y + 20, { steps: 8 });
+      await page.mouse.up();
+      orbits++;
+    }
+    const played = (Date.now() - t0) / 1000;
+    const clock = await shadowText(page, ".timeline .clock");
+    const [t, end] = clock.split(" / ").map((s) => Number(s.replace(/[^\d.]/g, "")));
+    assert.equal(t, end, `played to the end: ${clock}`);
+    assert.ok(played > 5, `x100 takes about a hundredth of the program's ${end} s: ${played} s`);
+    await page.waitForTimeout(1000);
+    const tasks = await page.evaluate((s) => window.__longTasks.filter((e) => e.start >= s), since);
+    console.log(`robot playback: ${played} s, ${orbits} orbits, long tasks ${JSON.stringify(tasks)}`);
+    assert.ok(orbits >= 3, `orbited while playing (${orbits})`);
+    assert.deepEqual(
+      tasks.filter((e) => e.duration >= 100),
+      [],
+      "no main-thread task of 100 ms or more",
+    );
+  },
+);
+
+test("offline after one visit, the robot view still draws", { timeout: 180000 }, async () => {
+  await page.evaluate(() => navigator.serviceWorker.ready);
+  await page.reload();
+  await page.waitForFunction(() => navigator.serviceWorker.controller !== null);
+  await context.setOffline(true);
+  try {
+    await page.reload();
+    // The page keeps its session (persist): the winglet and its plan come back.
+    await waitStatus(page, /Restored the last session: winglet_holes\.stl|Loaded winglet_holes\.stl/);
+    await planWinglet();
+    const state = await page.evaluate(() => document.querySelector("mft-planner").robotAt(10));
+    assert.equal(state.joints.length, 6);
+    await page.screenshot({ path: join(results, "robot-offline.png") });
+  } finally {
+    await context.setOffline(false);
+  }
+});

@@ -7,7 +7,7 @@ import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { execFileSync } from "node:child_process";
 import { existsSync } from "node:fs";
-import { mkdtemp, readFile } from "node:fs/promises";
+import { mkdtemp, readFile, writeFile } from "node:fs/promises";
 import { tmpdir } from "node:os";
 import { join } from "node:path";
 import {
@@ -255,6 +255,78 @@ test(
       [],
       "no main-thread task of 100 ms or more",
     );
+  },
+);
+
+/** Sets the planner's cell and resolves to the mft-reach event that follows. */
+function setCell(cell) {
+  return page.evaluate(
+    (c) =>
+      new Promise((done) => {
+        const el = document.querySelector("mft-planner");
+        el.addEventListener("mft-reach", (e) => done(e.detail), { once: true });
+        el.cell = c;
+      }),
+    cell,
+  );
+}
+
+test(
+  "planner.cell: out of reach mft-reach says so; moved, the page's KRL is the CLI's with that cell",
+  { timeout: 300000 },
+  async () => {
+    const cell = await page.evaluate(() => document.querySelector("mft-planner").cell);
+    assert.equal(cell.robot, "KR16 L6-2");
+    // A cell of the wrong shape throws one line and changes nothing.
+    const bad = await page.evaluate(() => {
+      const el = document.querySelector("mft-planner");
+      try {
+        el.cell = { robot: "KR16 L6-2", part: [1, 2, 3], tool: [0, 0, 0, 0, 0, 0] };
+        return null;
+      } catch (e) {
+        return `${e.name}: ${e.message}`;
+      }
+    });
+    assert.equal(bad, "TypeError: cell: part must be 6 finite numbers [X, Y, Z, A, B, C]");
+    assert.deepEqual(await page.evaluate(() => document.querySelector("mft-planner").cell), cell);
+    // The part 3 m further away: the library's message, and no robot drawn.
+    const far = await setCell({ ...cell, part: [cell.part[0] + 3000, ...cell.part.slice(1)] });
+    assert.equal(far.reachable, false);
+    assert.match(far.message, /cannot be reached.*beyond the arm's reach/);
+    assert.equal(
+      await page.evaluate(() => document.querySelector("mft-planner").shadowRoot.querySelector(".timeline").hidden),
+      true,
+    );
+    await assert.rejects(
+      page.evaluate(() => document.querySelector("mft-planner").robotAt(1)),
+      /no robot program/,
+    );
+    // 10 mm higher the robot reaches it again; the page's KRL is `mft krl --cell` of the cell it gives.
+    const moved = { ...cell, part: [cell.part[0], cell.part[1], cell.part[2] + 10, ...cell.part.slice(3)] };
+    const near = await setCell(moved);
+    assert.equal(near.reachable, true, JSON.stringify(near));
+    const exported = await page.evaluate(() => document.querySelector("mft-planner").cell);
+    assert.deepEqual(exported.part, moved.part);
+    await writeFile(join(dir, "cell.json"), JSON.stringify(exported));
+    const mesh = meshPath("winglet_holes.stl");
+    const args = [
+      "krl",
+      join(dir, "path.json"),
+      "--mesh",
+      mesh,
+      "--name",
+      "winglet_holes",
+      "--cell",
+      join(dir, "cell.json"),
+    ];
+    execFileSync(cli, [...args, "-o", join(dir, "moved")]);
+    const files = await page.evaluate(async () => (await document.querySelector("mft-planner").exportKrl()).files);
+    assert.ok(files.length >= 2);
+    for (const f of files)
+      assert.equal(f.text, await readFile(join(dir, "moved", f.name), "utf8"), `${f.name} byte for byte`);
+    const original = await readFile(join(dir, "krl", "winglet_holes.src"), "utf8");
+    assert.notEqual(files[0].text, original, "the moved cell changes the program");
+    await setCell(cell);
   },
 );
 

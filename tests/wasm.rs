@@ -249,6 +249,17 @@ fn the_program_of_a_plate_raster_is_a_timed_kuka_program() {
     let alone = p.program_summary(Some(request(req))).unwrap().js_value();
     assert_eq!(get(&alone, "cycleTime").as_f64(), Some(cycle));
     assert!(get(&alone, "files").is_undefined());
+    // The robot to animate comes as typed arrays, a row a pose.
+    let robot = get(&alone, "robot");
+    let n = poses.length();
+    let times: js_sys::Float64Array = get(&robot, "times").dyn_into().unwrap();
+    let joints: js_sys::Float64Array = get(&robot, "joints").dyn_into().unwrap();
+    let tcp: js_sys::Float64Array = get(&robot, "tcp").dyn_into().unwrap();
+    let links: Float32Array = get(&robot, "links").dyn_into().unwrap();
+    assert_eq!((times.length(), joints.length(), tcp.length(), links.length()), (n, 6 * n, 6 * n, 42 * n));
+    assert_eq!(times.get_index(n - 1), t(n - 1));
+    let solids: Array = get(&robot, "solids").dyn_into().unwrap();
+    assert!(solids.length() > 6, "the arm has its solids");
     // A bad option names itself.
     let msg = message(p.program(Some(request(r#"{"motion":{"sped":1}}"#))).unwrap_err());
     assert!(msg.starts_with("robot program request:") && msg.contains("sped"), "{msg}");

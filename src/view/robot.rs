@@ -33,7 +33,7 @@ pub struct RobotView {
     pub reach: Vec<[f64; 2]>,
     /// Joint limits A1..A6, degrees.
     pub limits: [[f64; 2]; 6],
-    /// The set path speed, mm/s.
+    /// The set path speed, mm/s (the speed plot's reference).
     pub speed: f64,
     /// Time of each pose, s.
     pub times: F64Buffer,
@@ -41,6 +41,8 @@ pub struct RobotView {
     pub joints: F64Buffer,
     /// X, Y, Z, A, B, C of each pose's TCP in the robot base frame.
     pub tcp: F64Buffer,
+    /// The planned TCP speed at each pose, mm/s.
+    pub speeds: F64Buffer,
     /// The frames of links 1..6 of each pose in the base frame, 42 numbers a pose.
     pub links: F32Buffer,
 }
@@ -75,6 +77,7 @@ impl RobotView {
             times: F64Buffer(poses.iter().map(|q| q.t).collect()),
             joints: F64Buffer(poses.iter().flat_map(|q| q.joints).collect()),
             tcp: F64Buffer(poses.iter().flat_map(|q| [q.p.x, q.p.y, q.p.z, q.abc[0], q.abc[1], q.abc[2]]).collect()),
+            speeds: F64Buffer(poses.iter().map(|q| q.v).collect()),
             links: F32Buffer(
                 poses
                     .iter()
@@ -151,7 +154,7 @@ mod tests {
         assert_eq!((v.times.0.len(), v.joints.0.len(), v.tcp.0.len(), v.links.0.len()), (n, 6 * n, 6 * n, 42 * n));
         let tool = p.solved.cell.tool_frame();
         for (i, q) in p.solved.poses.iter().enumerate() {
-            assert_eq!(v.times.0[i], q.t);
+            assert_eq!((v.times.0[i], v.speeds.0[i]), (q.t, q.v));
             assert_eq!(v.joints.0[6 * i..6 * i + 6], q.joints);
             // The flange frame as the view has it (f32), then the tool on it.
             let f = &v.links.0[42 * i + 35..42 * i + 42];

@@ -258,6 +258,41 @@ test(
   },
 );
 
+test("the plots show the joints within their limits and the TCP speed; a click on a plot scrubs there", async () => {
+  const el = page.locator("mft-planner");
+  const plots = await page.evaluate(() => {
+    const root = document.querySelector("mft-planner").shadowRoot;
+    const lines = (sel) =>
+      [...root.querySelectorAll(`${sel} polyline`)].map((p) => p.getAttribute("points").split(" ").length);
+    return { hidden: root.querySelector(".plots").hidden, joints: lines(".joints-plot"), speed: lines(".speed-plot") };
+  });
+  assert.equal(plots.hidden, false);
+  assert.equal(plots.joints.length, 6, "a line a joint");
+  assert.ok(
+    plots.joints.every((n) => n > 100 && n <= 600),
+    `thinned joint lines: ${plots.joints}`,
+  );
+  assert.equal(plots.speed.length, 2, "the set speed and the TCP speed");
+  const end = await page.evaluate(() =>
+    Number(document.querySelector("mft-planner").shadowRoot.querySelector(".timeline .scrub").max),
+  );
+  const box = await el.locator(".speed-plot").boundingBox();
+  await el.locator(".speed-plot").click({ position: { x: box.width * 0.25, y: box.height / 2 } });
+  await page.waitForFunction(
+    (e) => {
+      const clock = document.querySelector("mft-planner").shadowRoot.querySelector(".timeline .clock").textContent;
+      return Math.abs(Number(clock.split(" / ")[0].replace(/[^\d.]/g, "")) - e / 4) < e / 100;
+    },
+    end,
+    { timeout: 10000 },
+  );
+  const marker = await page.evaluate(() =>
+    Number(document.querySelector("mft-planner").shadowRoot.querySelector(".joints-plot .marker").getAttribute("x1")),
+  );
+  assert.ok(Math.abs(marker - 75) < 3, `the marker at a quarter of the 300-wide plot: ${marker}`);
+  await page.screenshot({ path: join(results, "robot-plots.png") });
+});
+
 /** Sets the planner's cell and resolves to the mft-reach event that follows. */
 function setCell(cell) {
   return page.evaluate(

@@ -12,6 +12,7 @@ import { bridgeUrl, BridgePanel, BRIDGE_PANEL_HTML } from "./bridge-panel";
 import { ParamsPanel, type PlanFields } from "./params-panel";
 import { ResultsPanel } from "./results-panel";
 import { Timeline } from "./timeline";
+import { Plots } from "./plots";
 import { find, fmt, template } from "./template";
 
 export type { PlanFields };
@@ -100,6 +101,7 @@ export class MftPlanner extends HTMLElement {
   private readonly form: ParamsPanel;
   private readonly results: ResultsPanel;
   private readonly timeline: Timeline;
+  private readonly plots: Plots;
 
   constructor() {
     super();
@@ -124,7 +126,8 @@ export class MftPlanner extends HTMLElement {
       fileName: () => this.name,
       exportKrl: () => this.exportKrl(),
     });
-    this.timeline = new Timeline(this.root, { view: () => this.viewer });
+    this.timeline = new Timeline(this.root, { view: () => this.viewer, moved: (t) => this.plots.mark(t) });
+    this.plots = new Plots(this.root, { seek: (t) => void this.viewer?.seek(t).catch(() => undefined) });
   }
 
   /** The parameters being edited (the parameters panel's). */
@@ -145,6 +148,7 @@ export class MftPlanner extends HTMLElement {
     );
     this.viewer = view;
     view.onTime = (r) => this.timeline.update(r);
+    view.onPlots = (p) => this.plots.show(p);
     // Display buffers go from the planning worker straight to the view.
     this.client = new KernelClient(
       () => new Worker(new URL("./kernel-worker.ts", import.meta.url), { type: "module" }),
@@ -155,6 +159,7 @@ export class MftPlanner extends HTMLElement {
     this.form.bind();
     this.results.bind();
     this.timeline.bind();
+    this.plots.bind();
     this.startBridgePanel();
     this.ready = this.boot();
   }

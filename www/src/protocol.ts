@@ -156,6 +156,8 @@ export type ViewReply =
   | { type: "placed"; xy: number[] }
   | { type: "answer"; id: number; value: unknown }
   | { type: "probe"; ok: boolean; message?: string }
+  /** The plots of the robot given last (null: none), once per robot. */
+  | { type: "plots"; plots: PlotData | null }
   /** The timeline after each move (every drawn frame while it plays); null state: no robot. */
   | { type: "time"; state: RobotState | null; end: number; playing: boolean }
   | { type: "error"; id?: number; message: string };
@@ -167,6 +169,18 @@ export interface RobotState {
   pose: number;
   joints: number[];
   tcp: number[];
+}
+
+/** The robot program's plots, thinned to a few hundred points a line:
+ *  each line is t, value, t, value, ... (s; degrees or mm/s). */
+export interface PlotData {
+  end: number;
+  /** A1..A6 over time, and their limits [lo, hi]. */
+  joints: number[][];
+  limits: [number, number][];
+  /** The TCP's planned speed over time, and the set path speed. */
+  speed: number[];
+  set: number;
 }
 
 /** The typed arrays inside a value, to transfer instead of copy. */

@@ -5,7 +5,53 @@
 // library's per-pose link frames; no kinematics here.
 import * as THREE from "three";
 import type { RobotView } from "../pkg/mft";
-import type { RobotState } from "./protocol";
+import type { PlotData, RobotState } from "./protocol";
+
+/** Points a plotted line keeps: the lowest and highest value in each of this many time slices. */
+const PLOT_SLICES = 300;
+
+/** Value `offset` of each `stride`-number row of `values` over `times`, thinned to each slice's lowest and highest. */
+function thin(times: Float64Array, values: Float64Array, stride: number, offset: number): number[] {
+  const n = times.length;
+  const out: number[] = [];
+  if (n === 0) return out;
+  const start = times[0]!;
+  const span = times[n - 1]! - start || 1;
+  let slice = -1;
+  let lo = { t: 0, v: 0 };
+  let hi = { t: 0, v: 0 };
+  const flush = () => {
+    if (slice < 0) return;
+    const [a, b] = lo.t <= hi.t ? [lo, hi] : [hi, lo];
+    out.push(a.t, a.v);
+    if (b !== a) out.push(b.t, b.v);
+  };
+  for (let i = 0; i < n; i++) {
+    const t = times[i]!;
+    const v = values[i * stride + offset]!;
+    const s = Math.min(PLOT_SLICES - 1, Math.floor(((t - start) / span) * PLOT_SLICES));
+    if (s !== slice) {
+      flush();
+      slice = s;
+      lo = { t, v };
+      hi = lo;
+    } else if (v < lo.v) lo = { t, v };
+    else if (v > hi.v) hi = { t, v };
+  }
+  flush();
+  return out;
+}
+
+/** The plots of a robot program: joints within their limits, and TCP speed. */
+export function plotData(r: RobotView): PlotData {
+  return {
+    end: r.times[r.times.length - 1] ?? 0,
+    joints: [0, 1, 2, 3, 4, 5].map((k) => thin(r.times, r.joints, 6, k)),
+    limits: r.limits.map(([lo, hi]): [number, number] => [lo, hi]),
+    speed: thin(r.times, r.speeds, 1, 0),
+    set: r.speed,
+  };
+}
 
 /** Link colours: the fixed base, then links 1..6. */
 const LINK_COLOURS = [0x4a4f57, 0xf07d00, 0xf07d00, 0xf07d00, 0xf07d00, 0xf07d00, 0x6b7078];

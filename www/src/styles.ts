@@ -39,6 +39,7 @@ button:disabled { opacity: .5; cursor: default; }
 .readout { position: absolute; left: 8px; bottom: 8px; background: rgba(255,255,255,.92); border: 1px solid var(--line);
   border-radius: 6px; padding: 2px 8px; font: 12px ui-monospace, monospace; }
 .readout:empty { display: none; }
+.plots svg { display: block; width: 100%; height: auto; margin: 4px 0; cursor: pointer; font-family: system-ui, sans-serif; }
 .view.has-robot .readout { bottom: 80px; }
 .timeline { position: absolute; left: 8px; right: 8px; bottom: 8px; display: grid; gap: 2px 8px; align-items: center;
   grid-template-columns: auto minmax(0, 1fr) auto auto; background: rgba(255,255,255,.92); border: 1px solid var(--line);

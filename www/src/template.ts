@@ -116,6 +116,10 @@ export function template(): string {
     </section>
     <section><h2>Result</h2><dl class="result"><dt>No plan yet</dt><dd></dd></dl>
       <ul class="warnings" aria-label="Warnings"></ul></section>
+    <section class="plots" hidden><h2>Robot program</h2>
+      <svg class="joints-plot" role="img" aria-label="Joint angles A1 to A6 over the program time, within their limits"></svg>
+      <svg class="speed-plot" role="img" aria-label="TCP speed over the program time against the set speed"></svg>
+      <div class="hint">Click a plot to move the timeline there.</div></section>
     <section><h2>Export</h2><div class="actions">
       <button class="export-krl" disabled>KRL .src/.dat</button><button class="export-json" disabled>Path JSON</button>
       <button class="export-csv" disabled>CSV</button></div></section>

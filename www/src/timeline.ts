@@ -7,6 +7,8 @@ import type { TimeReport, View } from "./view";
 
 export interface TimelineHost {
   view(): View | null;
+  /** The timeline moved to path time t. */
+  moved(t: number): void;
 }
 
 export class Timeline extends Panel<TimelineHost> {
@@ -61,6 +63,7 @@ export class Timeline extends Panel<TimelineHost> {
       scrub.max = String(r.end);
     }
     if (!this.dragging) scrub.value = String(s.t);
+    this.host.moved(s.t);
     this.$(".timeline .clock").textContent = `${fmt(s.t, 2)} / ${fmt(r.end, 2)} s`;
     const [x, y, z, a, b, c] = s.tcp.map((v, k) => fmt(v, k < 3 ? 1 : 2));
     const joints = s.joints.map((v, k) => `A${k + 1} ${fmt(v, 2)}`).join("  ");

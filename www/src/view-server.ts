@@ -5,7 +5,7 @@
 import { EventSurface } from "./event-surface";
 import { Scene, type SceneOutput } from "./scene";
 import type { DisplayMessage, MeshShape, ViewReply, ViewRequest } from "./protocol";
-import { robotState } from "./robot-scene";
+import { plotData, robotState } from "./robot-scene";
 import type { PathView, RobotView } from "../pkg/mft";
 
 const nextFrame: (f: () => void) => number =
@@ -112,6 +112,7 @@ export class ViewServer {
         this.robot = req.robot;
         this.speed = 0;
         v.setRobot(req.robot);
+        this.post({ type: "plots", plots: req.robot && req.robot.times.length > 0 ? plotData(req.robot) : null });
         this.moveTo(v, req.robot?.times[0] ?? 0);
         return;
       case "seek": {

@@ -10,6 +10,7 @@ import type {
   Answers,
   Hit,
   MeshSummary,
+  PlotData,
   RobotState,
   ShowFlags,
   Vec3,
@@ -46,6 +47,8 @@ export class View {
   private undo: (() => void)[] = [];
   /** Called after each move of the robot's timeline (each frame while it plays). */
   onTime: ((r: TimeReport) => void) | null = null;
+  /** Called with the plots of each robot given (null: none). */
+  onPlots: ((p: PlotData | null) => void) | null = null;
 
   constructor(
     private readonly host: HTMLElement,
@@ -138,6 +141,8 @@ export class View {
         return;
       case "time":
         return this.onTime?.(r);
+      case "plots":
+        return this.onPlots?.(r.plots);
       case "error":
         // A request that failed fails its caller; others are reported.
         if (r.id !== undefined && this.asks.has(r.id)) {

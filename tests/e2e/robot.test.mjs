@@ -217,6 +217,17 @@ test(
   },
 );
 
+test("the reach envelope shows on request and goes again", async () => {
+  const el = page.locator("mft-planner");
+  const before = await grid();
+  await el.locator(".show-reach").check();
+  const shown = await grid();
+  await el.locator(".show-reach").uncheck();
+  const after = await grid();
+  assert.ok(differ(before, shown) > 200, `the envelope covers the view: ${differ(before, shown)} grid points changed`);
+  assert.equal(differ(before, after), 0, "unchecked, the view is as before");
+});
+
 test(
   "playing the whole program at x100 while orbiting keeps main-thread tasks under 100 ms",
   { timeout: 180000 },

@@ -376,6 +376,34 @@ test(
   },
 );
 
+test("the Cell panel's fields show the cell and set it: the program follows", { timeout: 120000 }, async () => {
+  const el = page.locator("mft-planner");
+  const cell = await page.evaluate(() => document.querySelector("mft-planner").cell);
+  assert.equal(await el.locator("#cell-part-2").inputValue(), String(cell.part[2]));
+  assert.equal(await el.locator("#cell-tool-4").inputValue(), String(cell.tool[4]));
+  const reach = page.evaluate(
+    () =>
+      new Promise((done) =>
+        document.querySelector("mft-planner").addEventListener("mft-reach", (e) => done(e.detail), { once: true }),
+      ),
+  );
+  await el.locator("#cell-part-2").fill(String(cell.part[2] + 10));
+  await el.locator("#cell-part-2").dispatchEvent("change");
+  assert.equal((await reach).reachable, true);
+  const moved = await page.evaluate(() => document.querySelector("mft-planner").cell);
+  assert.deepEqual(moved.part, [...cell.part.slice(0, 2), cell.part[2] + 10, ...cell.part.slice(3)]);
+  assert.deepEqual(moved.tool, cell.tool);
+  // A field that is not a number is marked and the cell stays.
+  await el.locator("#cell-part-0").fill("far");
+  await el.locator("#cell-part-0").dispatchEvent("change");
+  assert.equal(await el.locator("#cell-part-0").getAttribute("aria-invalid"), "true");
+  assert.deepEqual(await page.evaluate(() => document.querySelector("mft-planner").cell), moved);
+  // The cell set through the API shows in the fields.
+  await setCell(cell);
+  assert.equal(await el.locator("#cell-part-0").inputValue(), String(cell.part[0]));
+  assert.equal(await el.locator("#cell-part-2").inputValue(), String(cell.part[2]));
+});
+
 test("offline after one visit, the robot view still draws", { timeout: 180000 }, async () => {
   await page.evaluate(() => navigator.serviceWorker.ready);
   await page.reload();

@@ -195,6 +195,7 @@ export class MftPlanner extends HTMLElement {
     try {
       const defaults = await this.client!.defaults();
       this.cellValue ??= defaults.program.cell ?? null;
+      this.showCell();
       this.form.setDefaults(defaults);
       this.form.sync();
     } catch (e) {
@@ -298,7 +299,33 @@ export class MftPlanner extends HTMLElement {
    *  throws and changes nothing. */
   set cell(value: Cell) {
     this.cellValue = checkCell(value);
+    this.showCell();
     void this.updateRobot();
+  }
+
+  /** The Cell panel's fields from the cell. */
+  private showCell(): void {
+    const c = this.cellValue;
+    if (!c) return;
+    this.root.querySelectorAll<HTMLInputElement>(".cell-panel input").forEach((input) => {
+      const frame = c[input.dataset.frame as "part" | "tool"];
+      input.value = String(frame[Number(input.dataset.index)]);
+      input.removeAttribute("aria-invalid");
+    });
+  }
+
+  /** A Cell panel field changed: the cell takes the six numbers of its frame, or the field is marked. */
+  private cellEdited(input: HTMLInputElement): void {
+    const c = this.cellValue;
+    if (!c) return;
+    const key = input.dataset.frame as "part" | "tool";
+    const fields = [...this.root.querySelectorAll<HTMLInputElement>(`.cell-panel input[data-frame=${key}]`)];
+    const values = fields.map((f) => Number(f.value.trim().replace(",", ".")));
+    fields.forEach((f, i) =>
+      f.setAttribute("aria-invalid", String(f.value.trim() === "" || !Number.isFinite(values[i]))),
+    );
+    if (fields.some((f) => f.getAttribute("aria-invalid") === "true")) return;
+    this.cell = { ...c, [key]: values };
   }
 
   /** What the page shows of the current path: its kind and figures (null before a plan). */
@@ -602,6 +629,9 @@ export class MftPlanner extends HTMLElement {
     this.$(".message .close").addEventListener("click", () => this.hideMessage());
     for (const c of [".show-normals", ".show-frames"])
       this.$(c).addEventListener("change", () => this.viewer?.showPath(this.showFlags()));
+    this.root
+      .querySelectorAll<HTMLInputElement>(".cell-panel input")
+      .forEach((input) => input.addEventListener("change", () => this.cellEdited(input)));
     const reach = this.$<HTMLInputElement>(".show-reach");
     reach.addEventListener("change", () => this.viewer?.showReach(reach.checked));
   }

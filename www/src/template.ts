@@ -40,6 +40,19 @@ export class Panel<Host> {
 const NORMALS_HELP =
   "The tool axis at each point: the facet's vertex normals interpolated (continuous along a pass), or the facet's own normal, which jumps at every facet edge.";
 
+/** Three number fields of a cell frame: X, Y, Z (`xyz`) or A, B, C (`abc`) of `frame`. */
+function cellRow(frame: "part" | "tool", half: "xyz" | "abc", label: string, unit: string): string {
+  const first = half === "xyz" ? 0 : 3;
+  const inputs = [0, 1, 2]
+    .map((i) => {
+      const k = first + i;
+      const name = "XYZABC"[k];
+      return html`<input id="cell-${frame}-${k}" data-frame="${frame}" data-index="${k}" inputmode="decimal" autocomplete="off" aria-label="${frame} ${name}">`;
+    })
+    .join("");
+  return html`<div class="row"><label for="cell-${frame}-${first}">${label}</label><span class="field">${inputs}<span class="unit">${unit}</span></span></div>`;
+}
+
 /** The whole shadow root, before any part is loaded. */
 export function template(): string {
   const row = (f: Field) =>
@@ -108,6 +121,11 @@ export function template(): string {
       <ul class="errors" aria-live="polite"></ul>
       <div class="actions"><button class="primary plan">Plan</button><button class="cancel" disabled>Cancel</button></div>
       <progress hidden max="1"></progress><div class="stage" aria-live="polite"></div>
+    </section>
+    <section class="cell-panel"><h2>Cell</h2>
+      ${cellRow("part", "xyz", "Part X, Y, Z", "mm")}${cellRow("part", "abc", "Part A, B, C", "°")}
+      ${cellRow("tool", "xyz", "Tool X, Y, Z", "mm")}${cellRow("tool", "abc", "Tool A, B, C", "°")}
+      <div class="hint">The part's placement in the robot base frame and the TCP on the flange (KUKA frames, as in cells/default.json); the robot program follows.</div>
     </section>
     <section class="toggles"><h2>Show</h2>
       <label><input type="checkbox" class="show-normals"> Normals</label>

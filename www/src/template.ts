@@ -1,5 +1,5 @@
 // The shadow root's markup: the header, the view with its pick modes, and
-// the side panel's sections (Part, Plan, Show, Result, Export); the helpers
+// the robot's timeline under it, the side panel's sections (Part, Plan, Show, Result, Export); the helpers
 // that write markup and numbers into it, and what every panel has (Panel).
 import { CSS } from "./styles";
 import { FIELDS, type Field } from "./params";
@@ -40,6 +40,19 @@ export class Panel<Host> {
 const NORMALS_HELP =
   "The tool axis at each point: the facet's vertex normals interpolated (continuous along a pass), or the facet's own normal, which jumps at every facet edge.";
 
+/** Three number fields of a cell frame: X, Y, Z (`xyz`) or A, B, C (`abc`) of `frame`. */
+function cellRow(frame: "part" | "tool", half: "xyz" | "abc", label: string, unit: string): string {
+  const first = half === "xyz" ? 0 : 3;
+  const inputs = [0, 1, 2]
+    .map((i) => {
+      const k = first + i;
+      const name = "XYZABC"[k];
+      return html`<input id="cell-${frame}-${k}" data-frame="${frame}" data-index="${k}" inputmode="decimal" autocomplete="off" aria-label="${frame} ${name}">`;
+    })
+    .join("");
+  return html`<div class="row"><label for="cell-${frame}-${first}">${label}</label><span class="field">${inputs}<span class="unit">${unit}</span></span></div>`;
+}
+
 /** The whole shadow root, before any part is loaded. */
 export function template(): string {
   const row = (f: Field) =>
@@ -74,6 +87,14 @@ export function template(): string {
     <div class="readout" aria-live="polite"></div>
     <div class="drop">Drop the mesh to open it</div>
     <div class="message" role="alert" hidden><span class="text"></span><button class="close" aria-label="Dismiss">✕</button></div>
+    <div class="timeline" role="group" aria-label="Robot program timeline" hidden>
+      <button class="play" aria-label="Play" title="Play or pause the robot program">▶</button>
+      <input type="range" class="scrub" min="0" max="0" step="any" value="0" aria-label="Path time" title="Path time: drag to move the robot">
+      <select class="speed" aria-label="Playback speed" title="Playback speed"><option value="1">×1</option>
+        <option value="10" selected>×10</option><option value="100">×100</option></select>
+      <span class="clock" aria-live="off"></span>
+      <div class="pose"></div><div class="joints"></div>
+    </div>
   </main>
   <aside class="panel">
     <section class="part-info"><h2>Part</h2><dl class="part-stats"></dl>
@@ -101,12 +122,22 @@ export function template(): string {
       <div class="actions"><button class="primary plan">Plan</button><button class="cancel" disabled>Cancel</button></div>
       <progress hidden max="1"></progress><div class="stage" aria-live="polite"></div>
     </section>
+    <section class="cell-panel"><h2>Cell</h2>
+      ${cellRow("part", "xyz", "Part X, Y, Z", "mm")}${cellRow("part", "abc", "Part A, B, C", "°")}
+      ${cellRow("tool", "xyz", "Tool X, Y, Z", "mm")}${cellRow("tool", "abc", "Tool A, B, C", "°")}
+      <div class="hint">The part's placement in the robot base frame and the TCP on the flange (KUKA frames, as in cells/default.json); the robot program follows.</div>
+    </section>
     <section class="toggles"><h2>Show</h2>
       <label><input type="checkbox" class="show-normals"> Normals</label>
       <label><input type="checkbox" class="show-frames"> Tool frames (T red, V green, N blue)</label>
+      <label><input type="checkbox" class="show-reach"> Reach envelope (wrist centre)</label>
     </section>
     <section><h2>Result</h2><dl class="result"><dt>No plan yet</dt><dd></dd></dl>
       <ul class="warnings" aria-label="Warnings"></ul></section>
+    <section class="plots" hidden><h2>Robot program</h2>
+      <svg class="joints-plot" role="img" aria-label="Joint angles A1 to A6 over the program time, within their limits"></svg>
+      <svg class="speed-plot" role="img" aria-label="TCP speed over the program time against the set speed"></svg>
+      <div class="hint">Click a plot to move the timeline there.</div></section>
     <section><h2>Export</h2><div class="actions">
       <button class="export-krl" disabled>KRL .src/.dat</button><button class="export-json" disabled>Path JSON</button>
       <button class="export-csv" disabled>CSV</button></div></section>

@@ -28,6 +28,11 @@ pub struct MotionParams {
     pub max_rot_speed: f64,
     /// Tool orientation acceleration limit, deg/s².
     pub max_rot_accel: f64,
+    /// Blending distance, mm: the controller rounds each corner of the TCP
+    /// polyline within this distance of it (KRL's approximate positioning,
+    /// `C_DIS`; the `.src` sets `$APO.CDIS` to it), and the timing limits
+    /// the speed by the curvature of that rounding ([`timing`]).
+    pub blend: f64,
     /// Smallest ramp fraction α of Eq. 11 (the acceleration limit may ask more).
     pub alpha: f64,
     /// Lift along the normals for links that would cut the part or cross a hole, mm.
@@ -51,6 +56,7 @@ impl Default for MotionParams {
             accel: 500.0,
             max_rot_speed: 60.0,
             max_rot_accel: 240.0,
+            blend: 5.0,
             alpha: 0.05,
             retract: 50.0,
             link_spacing: 20.0,
@@ -134,6 +140,7 @@ impl MotionParams {
         check("accel", self.accel, self.accel > 0.0, "must be > 0 mm/s²")?;
         check("max_rot_speed", self.max_rot_speed, self.max_rot_speed > 0.0, "must be > 0 deg/s")?;
         check("max_rot_accel", self.max_rot_accel, self.max_rot_accel > 0.0, "must be > 0 deg/s²")?;
+        check("blend", self.blend, self.blend > 0.0, "must be a distance > 0 mm")?;
         check("alpha", self.alpha, self.alpha > 0.0 && self.alpha <= 0.5, "must lie in (0, 0.5]")?;
         check("retract", self.retract, self.retract > 0.0, "must be > 0 mm")?;
         check("link_spacing", self.link_spacing, self.link_spacing > 0.0, "must be > 0 mm")?;

@@ -1,11 +1,13 @@
 //! Time parametrisation (§4): every portion gets its speed profile (Eq. 11
-//! for scans, Eq. 12 for links); then corners and tool turns cap the speed
-//! (the paper limits only the tangential acceleration) and a forward and a
-//! backward sweep re-time the poses so no move between poses asks for more.
+//! for scans, Eq. 12 for links); then the corners, rounded within the
+//! blending distance as the controller's approximate positioning (KRL
+//! `C_DIS`) rounds them, and the tool's turns cap the speed (the paper
+//! limits only the tangential acceleration), and a forward and a backward
+//! sweep re-time the poses so no move between poses asks for more.
 
 use glam::{DQuat, DVec3};
 
-use super::speed::{time_link, time_scan, Timed};
+use super::speed::{time_scan, Timed};
 use super::{MotionParams, Portion, Waypoint};
 use crate::path::PoseKind;
 
@@ -31,13 +33,15 @@ pub struct Timing {
     pub cycle_time: f64,
 }
 
-/// Times linked portions under `params.speed`, `params.accel`,
-/// `params.alpha` (the paper's profiles) and the corner and orientation
-/// limits `params.accel`, `params.max_rot_speed`, `params.max_rot_accel`.
+/// Times linked portions under `params.speed`, `params.alpha` and
+/// [`ALONG`]·`params.accel` (the paper's profiles), and the limits of the
+/// path blended within `params.blend`: `params.accel` on the velocity
+/// vector, `params.max_rot_speed` and `params.max_rot_accel` on the tool's
+/// orientation.
 pub fn time(portions: &[Portion], params: &MotionParams) -> Timing {
     let (mut waypoints, timed) = paper_timing(portions, params);
     let cycle_time = if waypoints.len() > 1 {
-        let (t, v) = corner_timing(&waypoints, params);
+        let (t, v) = blend_timing(&waypoints, params);
         for (w, (t, v)) in waypoints.iter_mut().zip(t.into_iter().zip(v)) {
             w.t = t;
             w.v = v;
@@ -57,10 +61,10 @@ fn paper_timing(portions: &[Portion], params: &MotionParams) -> (Vec<TimedWaypoi
     let mut start = 0.0;
     for (k, portion) in portions.iter().enumerate() {
         let length = portion.length();
-        let t = match portion.kind {
-            PoseKind::Scan => time_scan(length, params.speed, params.accel, params.alpha),
-            PoseKind::Link => time_link(length, params.speed, params.accel),
-        };
+        // Eq. 11 for every portion long enough to reach the speed, the
+        // Eq. 12 bump for the others (§4: "not long enough to allow
+        // reaching of the regime speed").
+        let t = time_scan(length, params.speed, ALONG * params.accel, params.alpha);
         let mut s = 0.0;
         for (i, w) in portion.waypoints.iter().enumerate() {
             if i > 0 {
@@ -80,10 +84,12 @@ fn paper_timing(portions: &[Portion], params: &MotionParams) -> (Vec<TimedWaypoi
             let kind = if w.source.is_some() { PoseKind::Scan } else { portion.kind };
             waypoints.push(TimedWaypoint { w: *w, kind, t: start + dt, v, portion: k });
         }
-        // The portion ends at rest (its profile's ψ(1) = 0, here without
-        // the rounding of the arc length).
+        // The portion ends at rest at the end of its profile (ψ(1) = 0,
+        // here without the rounding of the arc length, which the flat end
+        // of the profile would turn into microseconds).
         if let Some(last) = waypoints.last_mut() {
             last.v = 0.0;
+            last.t = start + t.duration;
         }
         start += t.duration;
         timed.push(t);
@@ -113,91 +119,125 @@ impl Steps {
     }
 }
 
-/// Speeds and times of the poses with the corner and orientation limits.
+/// Speeds and times of the poses on the blended path.
 ///
-/// Corner cap: at pose i, where the path turns by Δθ between steps of
-/// ds₁, ds₂ mm, the velocity vector changes by |Δc| = v·|u₂ − u₁| =
-/// 2v·sin(Δθ/2) (u the unit step directions) within at least
-/// h = min(ds₁, ds₂)/v seconds, so
+/// The controller rounds every corner it passes without stopping: the
+/// travel direction turns evenly over the path within `d = params.blend`
+/// before and after the pose (so a corner's turn Δθ bends the path by
+/// Δθ / 2d per mm, and corners closer than 2d add up), and so does the
+/// tool's rate of turn per mm w (deg/mm). On each step the largest of those
+/// blended curvatures κ (1/mm) and ρ (deg/mm²) within reach caps the speed
+/// at both of its poses,
 ///
-///   v ≤ sqrt(a · min(ds₁, ds₂) / (2 sin(Δθ/2)))
+///   v ≤ √(0.6·a / κ),  v ≤ √(0.5·α / ρ),  v ≤ ω / |w|,
 ///
-/// bounds that change per time (the second difference of position over
-/// time) by `accel`. The same with the orientation rate per mm w (deg/mm)
-/// in place of u bounds the orientation acceleration by `max_rot_accel`,
-/// and v ≤ ω_max · ds/|Δr| on both sides the orientation rate. Sweeps both
-/// ways keep the speed change between poses within a (and within
-/// α·ds/|Δr| for the orientation). The path is then checked as the bridge
-/// streams it: a C1 cubic between poses with the parabola tangents
-/// m_i = (h₁c₀ + h₀c₁)/(h₀ + h₁) of the chord velocities c, whose
-/// acceleration on step k is (6c_k − 4m_k − 2m_{k+1})/h_k at its start and
-/// (−6c_k + 2m_k + 4m_{k+1})/h_k at its end, linear between (up to 3|Δc|/h
-/// on a zig-zag); where that is over a limit the caps around the step are
-/// lowered by √(limit/acceleration) and the sweeps run again. Steps no cap
+/// with a = `accel`, α = `max_rot_accel`, ω = `max_rot_speed`; a sweep
+/// each way then keeps the change of speed along the path within 0.8·a
+/// (and within 0.5·α/|w|). So the velocity vector's change is within
+/// √(0.8² + 0.6²)·a = a, and the orientation's within α. Steps no cap
 /// touches keep the paper's times.
-fn corner_timing(w: &[TimedWaypoint], params: &MotionParams) -> (Vec<f64>, Vec<f64>) {
+fn blend_timing(w: &[TimedWaypoint], params: &MotionParams) -> (Vec<f64>, Vec<f64>) {
     let n = w.len();
     let st = Steps::new(w);
     let ds: Vec<f64> = st.dp.iter().map(|d| d.length()).collect();
     let paper_v: Vec<f64> = w.iter().map(|x| x.v).collect();
     let paper_dt: Vec<f64> = w.windows(2).map(|p| p[1].t - p[0].t).collect();
-    let (a, alpha, omega) = (params.accel, params.max_rot_accel, params.max_rot_speed);
-    // Tangential acceleration allowed on each step, with 1/3 kept back:
-    // where the sweep starts or ends a uniform acceleration, the
-    // interpolated path asks 1.5 times as much for a moment.
-    let seg_accel: Vec<f64> = (0..n - 1)
-        .map(|k| {
-            let turn = st.dr[k].length();
-            let lim = if turn > 0.0 && ds[k] > 0.0 { a.min(alpha * ds[k] / turn) } else { a };
-            lim / 1.5
-        })
-        .collect();
+    let (a, alpha, omega, d) = (params.accel, params.max_rot_accel, params.max_rot_speed, params.blend);
+    let mut s = vec![0.0; n];
+    for k in 0..n - 1 {
+        s[k + 1] = s[k] + ds[k];
+    }
+    let rate: Vec<DVec3> = st.dr.iter().zip(&ds).map(|(r, &l)| if l > 0.0 { *r / l } else { DVec3::ZERO }).collect();
+    // The corners: the turn of the travel direction (rad) and the change of
+    // the turn rate (deg/mm) at each pose passed without a stop.
+    let (mut turn, mut twist) = (vec![0.0; n], vec![0.0; n]);
+    let mut dir: Option<DVec3> = None;
+    for i in 0..n - 1 {
+        let here = (ds[i] > 0.0).then(|| st.dp[i] / ds[i]);
+        if i > 0 && paper_v[i] > 0.0 {
+            if let (Some(u0), Some(u1)) = (dir, here) {
+                turn[i] = u0.angle_between(u1);
+            }
+            twist[i] = (rate[i] - rate[i - 1]).length();
+        }
+        dir = here.or(dir);
+    }
+    // The stops at or before each pose, and at or after it.
+    let is_stop = |i: usize| i == 0 || i == n - 1 || paper_v[i] == 0.0;
+    let mut stop = vec![0; n];
+    for i in 1..n {
+        stop[i] = if is_stop(i) { i } else { stop[i - 1] };
+    }
+    let mut stop_after = vec![n - 1; n];
+    for i in (0..n - 1).rev() {
+        stop_after[i] = if is_stop(i) { i } else { stop_after[i + 1] };
+    }
     let mut cap = paper_v.clone();
     for i in 1..n - 1 {
-        if cap[i] == 0.0 {
-            continue; // a stop between portions stays a stop
-        }
-        let (d1, d2) = (ds[i - 1], ds[i]);
-        if d1 <= 0.0 || d2 <= 0.0 {
-            continue;
-        }
-        let dmin = d1.min(d2);
-        let du = (st.dp[i] / d2 - st.dp[i - 1] / d1).length(); // 2 sin(Δθ/2)
-        if du > 0.0 {
-            cap[i] = cap[i].min((a * dmin / du).sqrt());
-        }
-        let dw = (st.dr[i] / d2 - st.dr[i - 1] / d1).length();
-        if dw > 0.0 {
-            cap[i] = cap[i].min((alpha * dmin / dw).sqrt());
-        }
-        for (d, r) in [(d1, st.dr[i - 1].length()), (d2, st.dr[i].length())] {
-            if r > 0.0 {
-                cap[i] = cap[i].min(omega * d / r);
-            }
+        // At a sharp corner the stream through the poses (the bridge's,
+        // which passes through every pose unrounded) turns the velocity
+        // within the shorter step, and its interpolation asks up to twice
+        // that change per step time.
+        if turn[i] > SHARP {
+            let du = 2.0 * (0.5 * turn[i]).sin();
+            let dmin = ds[i - 1].min(ds[i]).max(PASS_STEP);
+            cap[i] = cap[i].min((a * dmin / (2.0 * du)).sqrt());
         }
     }
-    // A move between two stops can only be slowed by stretching its time.
-    let mut stretch = vec![1.0; n - 1];
-    let mut v = sweep(&cap, &ds, &seg_accel);
-    let mut t = times(&v, &paper_v, &paper_dt, &ds, &stretch);
-    for _ in 0..60 {
-        let over = overloaded(&t, &st, a, alpha);
-        if over.is_empty() {
-            break;
+    let mut seg_accel = vec![ALONG * a; n - 1];
+    for k in 0..n - 1 {
+        // The poses whose blends reach into this step, up to the stops
+        // around it.
+        let (first, last) = (stop[k], stop_after[k + 1]);
+        let lo = s.partition_point(|&x| x < s[k] - d).max(first);
+        let hi = s.partition_point(|&x| x <= s[k + 1] + d).min(last + 1);
+        let kappa = window_peak(&s[lo..hi], &turn[lo..hi], s[k], s[k + 1], d);
+        let rho = window_peak(&s[lo..hi], &twist[lo..hi], s[k], s[k + 1], d);
+        let steps = lo.saturating_sub(1).max(first)..hi.min(last);
+        let w_max = rate[steps].iter().map(|r| r.length()).fold(0.0, f64::max);
+        let mut c = f64::INFINITY;
+        if kappa > 0.0 {
+            c = c.min((ACROSS * a / kappa).sqrt());
         }
-        for (k, ratio) in over {
-            let f = 0.97 * ratio.sqrt();
-            for i in k.saturating_sub(1)..(k + 3).min(n) {
-                cap[i] = cap[i].min(f * v[i]);
-            }
-            if v[k] == 0.0 && v[k + 1] == 0.0 {
-                stretch[k] /= f;
-            }
+        if rho > 0.0 {
+            c = c.min((0.5 * alpha / rho).sqrt());
         }
-        v = sweep(&cap, &ds, &seg_accel);
-        t = times(&v, &paper_v, &paper_dt, &ds, &stretch);
+        if w_max > 0.0 {
+            c = c.min(omega / w_max);
+            seg_accel[k] = seg_accel[k].min(0.5 * alpha / w_max);
+        }
+        cap[k] = cap[k].min(c);
+        cap[k + 1] = cap[k + 1].min(c);
     }
+    let v = sweep(&cap, &ds, &seg_accel);
+    let t = times(&v, &paper_v, &paper_dt, &ds);
     (t, v)
+}
+
+/// Share of `accel` the speed changes along the path may use; the rest,
+/// [`ACROSS`], is left for the turns of the blends (0.8² + 0.6² = 1).
+pub const ALONG: f64 = 0.8;
+/// Share of `accel` the blends' turns may use across the path.
+pub const ACROSS: f64 = 0.6;
+/// Corners turning more than this (rad, 1°) are sharp: the speed there is
+/// also capped for the stream through the poses.
+const SHARP: f64 = 1.0 * std::f64::consts::PI / 180.0;
+/// Steps shorter than this (mm) count as this long at a sharp corner.
+const PASS_STEP: f64 = 1.0;
+
+/// The largest blended curvature over the path from `from` to `to`: the
+/// sum of the corners `size` at `at` within `d` of a point, over 2d. The
+/// sum changes only where a corner enters or leaves, so the ends and the
+/// points d from each corner are the candidates.
+fn window_peak(at: &[f64], size: &[f64], from: f64, to: f64, d: f64) -> f64 {
+    if size.iter().all(|&x| x == 0.0) {
+        return 0.0;
+    }
+    let sum = |x: f64| -> f64 {
+        at.iter().zip(size).filter(|(s, _)| (**s - x).abs() <= d * (1.0 + 1e-12)).map(|(_, z)| z).sum()
+    };
+    let edges = at.iter().flat_map(|&c| [c - d, c + d]).map(|x| x.clamp(from, to));
+    [from, to].into_iter().chain(edges).map(sum).fold(0.0, f64::max) / (2.0 * d)
 }
 
 /// The largest speeds under `cap` whose squares change by at most
@@ -219,57 +259,23 @@ fn reachable(v: f64, a: f64, ds: f64) -> f64 {
     (v * v + 2.0 * a * ds).sqrt() * (1.0 + 1e-12)
 }
 
-/// Pose times: the paper's where both ends keep their paper speed (times
-/// `stretch` between two stops), else uniform acceleration between the two
-/// speeds (2·ds / (v₀ + v₁)).
-fn times(v: &[f64], paper_v: &[f64], paper_dt: &[f64], ds: &[f64], stretch: &[f64]) -> Vec<f64> {
+/// Pose times: the paper's where both ends keep their paper speed, else
+/// uniform acceleration between the two speeds (2·ds / (v₀ + v₁)), but
+/// never sooner than the paper's on a step from or to a stop.
+fn times(v: &[f64], paper_v: &[f64], paper_dt: &[f64], ds: &[f64]) -> Vec<f64> {
     let mut t = Vec::with_capacity(v.len());
     t.push(0.0);
     for k in 0..ds.len() {
         let dt = if (v[k] == paper_v[k] && v[k + 1] == paper_v[k + 1]) || v[k] + v[k + 1] <= 0.0 {
-            paper_dt[k] * stretch[k]
+            paper_dt[k]
+        } else if v[k] == 0.0 || v[k + 1] == 0.0 {
+            // Leaving or reaching a stop: never sooner than the paper's
+            // ramp, so the portion starts and ends as Eqs. 11-12 do.
+            paper_dt[k].max(2.0 * ds[k] / (v[k] + v[k + 1]))
         } else {
             2.0 * ds[k] / (v[k] + v[k + 1])
         };
         t.push(t[k] + dt);
     }
     t
-}
-
-/// Segments whose interpolated acceleration (position or orientation)
-/// exceeds its limit, with limit / acceleration.
-fn overloaded(t: &[f64], st: &Steps, a: f64, alpha: f64) -> Vec<(usize, f64)> {
-    let h: Vec<f64> = t.windows(2).map(|p| p[1] - p[0]).collect();
-    let mut out = Vec::new();
-    for (steps, limit) in [(&st.dp, a), (&st.dr, alpha)] {
-        let m = tangents(&h, steps);
-        for k in 0..h.len() {
-            if h[k] <= 0.0 {
-                continue;
-            }
-            let c = steps[k] / h[k];
-            let peak =
-                (6.0 * c - 4.0 * m[k] - 2.0 * m[k + 1]).length().max((2.0 * m[k] + 4.0 * m[k + 1] - 6.0 * c).length())
-                    / h[k];
-            if peak > limit * (1.0 + 1e-9) {
-                out.push((k, limit / peak));
-            }
-        }
-    }
-    out
-}
-
-/// Rates at the poses as the streamer interpolates them: zero at both ends,
-/// else the slope of the parabola through the pose and its neighbours.
-fn tangents(h: &[f64], steps: &[DVec3]) -> Vec<DVec3> {
-    let n = h.len() + 1;
-    (0..n)
-        .map(|i| {
-            if i == 0 || i == n - 1 || h[i - 1] <= 0.0 || h[i] <= 0.0 {
-                return DVec3::ZERO;
-            }
-            let (c0, c1) = (steps[i - 1] / h[i - 1], steps[i] / h[i]);
-            (h[i] * c0 + h[i - 1] * c1) / (h[i - 1] + h[i])
-        })
-        .collect()
 }

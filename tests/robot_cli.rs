@@ -166,11 +166,28 @@ fn mesh_option_loads_the_part_for_the_link_test() {
 }
 
 #[test]
+fn the_program_blends_by_the_distance_its_timing_assumed() {
+    let d = scratch("blend");
+    std::fs::write(d.join("plate.json"), plate_path(3)).unwrap();
+    std::fs::write(d.join("cell.json"), cell("KR16 L6-2", 900.0)).unwrap();
+    for (extra, cdis) in [(&[][..], "5.000"), (&["--blend", "3.5"][..], "3.500")] {
+        let mut args = vec!["krl", "plate.json", "-o", "out", "--cell", "cell.json"];
+        args.extend_from_slice(extra);
+        let (code, _, err) = run(&d, &args);
+        assert_eq!(code, 0, "{err}");
+        let src = std::fs::read_to_string(d.join("out/MFT_PATH.src")).unwrap();
+        assert_eq!(src.matches("$APO.CDIS = ").count(), 1, "one blending distance");
+        assert!(src.contains(&format!("$APO.CDIS = {cdis}\r\n")), "{extra:?}: {src:.900}");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
 fn a_planner_refuses_bad_robot_options_before_writing_its_path_file() {
     let d = scratch("early");
     let mesh = mesh_path("plate_holes.stl");
     let mesh = mesh.to_str().unwrap();
-    for flag in ["--smooth-normals=-1", "--speed=0", "--standoff=-5"] {
+    for flag in ["--smooth-normals=-1", "--speed=0", "--standoff=-5", "--blend=0"] {
         let (code, _, err) =
             run(&d, &["raster", mesh, "--edge", "1", "--step", "29.4", "-o", "path.json", "--krl", "out", flag]);
         assert_eq!(code, 2, "{flag}: {err}");

@@ -1,5 +1,5 @@
 //! KUKA KRL export: `NAME.src` (INI fold, $BASE, $TOOL, $VEL.CP, $ACC.CP,
-//! $APO.CDIS, a first PTP fixing S and T, then one `LIN … C_DIS` per pose,
+//! $APO.CDIS: the blending distance the timing assumed, a first PTP fixing S and T, then one `LIN … C_DIS` per pose,
 //! comments marking passes) and `NAME.dat`; long programs are split into
 //! modules `NAME_01`… called from the main program. Fixed number formatting.
 
@@ -18,26 +18,20 @@ pub struct KrlOptions {
     pub axes: bool,
     /// Most motion lines in one module before splitting.
     pub max_lines: usize,
-    /// Approximation distance for C_DIS, mm.
-    pub cdis: f64,
 }
 
 impl Default for KrlOptions {
     fn default() -> Self {
-        KrlOptions { name: "MFT_PATH".into(), axes: false, max_lines: 1400, cdis: 1.0 }
+        KrlOptions { name: "MFT_PATH".into(), axes: false, max_lines: 1400 }
     }
 }
 
 impl KrlOptions {
-    /// Checks the name ([`validate_name`]), `max_lines` ≥ 1 and `cdis` a
-    /// finite distance ≥ 0.
+    /// Checks the name ([`validate_name`]) and `max_lines` ≥ 1.
     pub fn validate(&self) -> Result<(), KrlError> {
         validate_name(&self.name)?;
         if self.max_lines == 0 {
             return Err(KrlError::BadMaxLines);
-        }
-        if !(self.cdis.is_finite() && self.cdis >= 0.0) {
-            return Err(KrlError::BadCdis(self.cdis));
         }
         Ok(())
     }
@@ -53,8 +47,6 @@ pub enum KrlError {
     BadName { name: String, why: String },
     #[error("max_lines must be at least 1")]
     BadMaxLines,
-    #[error("cdis {0} must be a finite distance ≥ 0 mm")]
-    BadCdis(f64),
     #[error("the program has no poses")]
     Empty,
 }
@@ -170,7 +162,8 @@ fn main_prologue(program: &RobotProgram, opts: &KrlOptions, speed: &mut Option<S
     l.push(format!("$TOOL = {}", frame_literal(&program.cell.tool)));
     l.push(format!("$VEL.CP = {}", fixed(program.motion.speed / 1000.0, 4)));
     l.push(format!("$ACC.CP = {}", fixed(program.motion.accel / 1000.0, 4)));
-    l.push(format!("$APO.CDIS = {}", fixed(opts.cdis, 3)));
+    // The blending distance the timing assumed (`MotionParams::blend`).
+    l.push(format!("$APO.CDIS = {}", fixed(program.motion.blend, 3)));
     portion_header(program, first.portion, &mut l, speed);
     let s = format!("S 'B{:03b}',T 'B{:06b}'", program.status, program.turn);
     if opts.axes {

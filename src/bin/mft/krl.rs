@@ -52,6 +52,10 @@ pub struct RobotArgs {
     /// Acceleration limit along the path, mm/s².
     #[arg(long, default_value_t = MotionParams::default().accel)]
     accel: f64,
+    /// Blending distance, mm: the controller rounds each corner within this
+    /// distance ($APO.CDIS with C_DIS), and the timing assumes that rounding.
+    #[arg(long, value_name = "MM", default_value_t = MotionParams::default().blend)]
+    blend: f64,
     /// Lift of links that would cut the part or cross a hole, mm.
     #[arg(long, default_value_t = MotionParams::default().retract)]
     retract: f64,
@@ -105,6 +109,7 @@ pub fn program_request(a: &RobotArgs) -> Result<ProgramRequest, String> {
             standoff: a.standoff,
             speed: a.speed,
             accel: a.accel,
+            blend: a.blend,
             retract: a.retract,
             smooth_normals: a.smooth_normals,
             twist: match a.twist.as_deref() {

@@ -49,7 +49,8 @@ pub struct RobotArgs {
     /// Scan speed, mm/s.
     #[arg(long, default_value_t = MotionParams::default().speed)]
     speed: f64,
-    /// Acceleration limit along the path, mm/s².
+    /// TCP acceleration limit (of the velocity vector: along the path and
+    /// across it in the blended corners), mm/s².
     #[arg(long, default_value_t = MotionParams::default().accel)]
     accel: f64,
     /// Blending distance, mm: the controller rounds each corner within this
@@ -120,7 +121,7 @@ pub fn program_request(a: &RobotArgs) -> Result<ProgramRequest, String> {
             ..d
         },
         config: ConfigParams { singularity_margin: a.singularity_margin, ..ConfigParams::default() },
-        krl: KrlOptions { name: a.name.clone(), axes: a.axes, max_lines: a.max_lines, ..KrlOptions::default() },
+        krl: KrlOptions { name: a.name.clone(), axes: a.axes, max_lines: a.max_lines },
         cell: match &a.cell {
             Some(f) => Cell::from_file(f).map_err(|e| e.to_string())?,
             None => Cell::default_cell(),

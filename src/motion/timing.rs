@@ -134,8 +134,11 @@ impl Steps {
 /// with a = `accel`, α = `max_rot_accel`, ω = `max_rot_speed`; a sweep
 /// each way then keeps the change of speed along the path within 0.8·a
 /// (and within 0.5·α/|w|). So the velocity vector's change is within
-/// √(0.8² + 0.6²)·a = a, and the orientation's within α. Steps no cap
-/// touches keep the paper's times.
+/// √(0.8² + 0.6²)·a = a, and the orientation's within α. At a sharp
+/// corner (over [`SHARP`]) the speed is also capped for the stream through
+/// the poses unrounded, as the bridge interpolates them: the velocity
+/// turns by v·|Δu| within the shorter step ds (at least [`PASS_STEP`]), so
+/// v ≤ √(a·ds / (2|Δu|)). Steps no cap touches keep the paper's times.
 fn blend_timing(w: &[TimedWaypoint], params: &MotionParams) -> (Vec<f64>, Vec<f64>) {
     let n = w.len();
     let st = Steps::new(w);
@@ -162,6 +165,14 @@ fn blend_timing(w: &[TimedWaypoint], params: &MotionParams) -> (Vec<f64>, Vec<f6
         }
         dir = here.or(dir);
     }
+    let running_sum = |x: &[f64]| {
+        let mut out = vec![0.0; x.len() + 1];
+        for (i, v) in x.iter().enumerate() {
+            out[i + 1] = out[i] + v;
+        }
+        out
+    };
+    let (turn_sum, twist_sum) = (running_sum(&turn), running_sum(&twist));
     // The stops at or before each pose, and at or after it.
     let is_stop = |i: usize| i == 0 || i == n - 1 || paper_v[i] == 0.0;
     let mut stop = vec![0; n];
@@ -191,8 +202,8 @@ fn blend_timing(w: &[TimedWaypoint], params: &MotionParams) -> (Vec<f64>, Vec<f6
         let (first, last) = (stop[k], stop_after[k + 1]);
         let lo = s.partition_point(|&x| x < s[k] - d).max(first);
         let hi = s.partition_point(|&x| x <= s[k + 1] + d).min(last + 1);
-        let kappa = window_peak(&s[lo..hi], &turn[lo..hi], s[k], s[k + 1], d);
-        let rho = window_peak(&s[lo..hi], &twist[lo..hi], s[k], s[k + 1], d);
+        let kappa = window_peak(&s, &turn_sum, (lo, hi), (s[k], s[k + 1]), d);
+        let rho = window_peak(&s, &twist_sum, (lo, hi), (s[k], s[k + 1]), d);
         let steps = lo.saturating_sub(1).max(first)..hi.min(last);
         let w_max = rate[steps].iter().map(|r| r.length()).fold(0.0, f64::max);
         let mut c = f64::INFINITY;
@@ -226,18 +237,24 @@ const SHARP: f64 = 1.0 * std::f64::consts::PI / 180.0;
 const PASS_STEP: f64 = 1.0;
 
 /// The largest blended curvature over the path from `from` to `to`: the
-/// sum of the corners `size` at `at` within `d` of a point, over 2d. The
-/// sum changes only where a corner enters or leaves, so the ends and the
-/// points d from each corner are the candidates.
-fn window_peak(at: &[f64], size: &[f64], from: f64, to: f64, d: f64) -> f64 {
-    if size.iter().all(|&x| x == 0.0) {
+/// sum of the corners (sizes summed in `prefix`, `prefix[i]` over the poses
+/// before i) at arc lengths `s[lo..hi]` within `d` of a point, over 2d.
+/// The sum changes only where a corner enters or leaves, so the ends and
+/// the points d from a corner are the candidates.
+fn window_peak(s: &[f64], prefix: &[f64], (lo, hi): (usize, usize), (from, to): (f64, f64), d: f64) -> f64 {
+    if prefix[hi] == prefix[lo] {
         return 0.0;
     }
-    let sum = |x: f64| -> f64 {
-        at.iter().zip(size).filter(|(s, _)| (**s - x).abs() <= d * (1.0 + 1e-12)).map(|(_, z)| z).sum()
+    let reach = d * (1.0 + 1e-12);
+    let index = |x: f64, inclusive: bool| {
+        let i = if inclusive { s.partition_point(|&y| y <= x) } else { s.partition_point(|&y| y < x) };
+        i.clamp(lo, hi)
     };
-    let edges = at.iter().flat_map(|&c| [c - d, c + d]).map(|x| x.clamp(from, to));
-    [from, to].into_iter().chain(edges).map(sum).fold(0.0, f64::max) / (2.0 * d)
+    let sum = |x: f64| prefix[index(x + reach, true)] - prefix[index(x - reach, false)];
+    // Corners whose window edge c − d or c + d falls inside [from, to].
+    let near = |a: f64, b: f64| s[index(a, false)..index(b, true)].iter().copied();
+    let edges = near(from + d, to + d).map(|c| c - d).chain(near(from - d, to - d).map(|c| c + d));
+    [from, to].into_iter().chain(edges.map(|x| x.clamp(from, to))).map(sum).fold(0.0, f64::max) / (2.0 * d)
 }
 
 /// The largest speeds under `cap` whose squares change by at most
@@ -278,4 +295,25 @@ fn times(v: &[f64], paper_v: &[f64], paper_dt: &[f64], ds: &[f64]) -> Vec<f64> {
         t.push(t[k] + dt);
     }
     t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_corner_bends_the_path_by_its_turn_over_twice_the_blend_and_close_ones_add_up() {
+        // Poses at 0, 10, 13, 20 mm; corners of 0.1 and 0.2 rad at 10 and 13.
+        let s = [0.0, 10.0, 13.0, 20.0];
+        let prefix = [0.0, 0.0, 0.1, 0.3, 0.3];
+        let d = 2.0;
+        let peak = |from: f64, to: f64| window_peak(&s, &prefix, (0, 4), (from, to), d);
+        assert!((peak(0.0, 7.0) - 0.0).abs() < 1e-15, "no corner within 2 mm");
+        assert!((peak(0.0, 10.0) - 0.1 / 4.0).abs() < 1e-15);
+        // From 11 to 12 mm both corners are within 2 mm: their turns add.
+        assert!((peak(10.0, 13.0) - 0.3 / 4.0).abs() < 1e-15);
+        assert!((peak(16.0, 20.0) - 0.0).abs() < 1e-15);
+        // Corners outside the poses given (the stops around) are not seen.
+        assert!((window_peak(&s, &prefix, (2, 4), (10.0, 13.0), d) - 0.2 / 4.0).abs() < 1e-15);
+    }
 }

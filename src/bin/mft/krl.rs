@@ -49,9 +49,14 @@ pub struct RobotArgs {
     /// Scan speed, mm/s.
     #[arg(long, default_value_t = MotionParams::default().speed)]
     speed: f64,
-    /// Acceleration limit along the path, mm/s².
+    /// TCP acceleration limit (of the velocity vector: along the path and
+    /// across it in the blended corners), mm/s².
     #[arg(long, default_value_t = MotionParams::default().accel)]
     accel: f64,
+    /// Blending distance, mm: the controller rounds each corner within this
+    /// distance ($APO.CDIS with C_DIS), and the timing assumes that rounding.
+    #[arg(long, value_name = "MM", default_value_t = MotionParams::default().blend)]
+    blend: f64,
     /// Lift of links that would cut the part or cross a hole, mm.
     #[arg(long, default_value_t = MotionParams::default().retract)]
     retract: f64,
@@ -105,6 +110,7 @@ pub fn program_request(a: &RobotArgs) -> Result<ProgramRequest, String> {
             standoff: a.standoff,
             speed: a.speed,
             accel: a.accel,
+            blend: a.blend,
             retract: a.retract,
             smooth_normals: a.smooth_normals,
             twist: match a.twist.as_deref() {
@@ -115,7 +121,7 @@ pub fn program_request(a: &RobotArgs) -> Result<ProgramRequest, String> {
             ..d
         },
         config: ConfigParams { singularity_margin: a.singularity_margin, ..ConfigParams::default() },
-        krl: KrlOptions { name: a.name.clone(), axes: a.axes, max_lines: a.max_lines, ..KrlOptions::default() },
+        krl: KrlOptions { name: a.name.clone(), axes: a.axes, max_lines: a.max_lines },
         cell: match &a.cell {
             Some(f) => Cell::from_file(f).map_err(|e| e.to_string())?,
             None => Cell::default_cell(),

@@ -5,7 +5,7 @@
 
 use glam::{DMat3, DVec3};
 use mft::export::krl::{write_krl, KrlOptions};
-use mft::geom::frames::matrix_from_abc;
+use mft::geom::frames::{matrix_from_abc, Spin};
 use mft::mesh::Mesh;
 use mft::motion::link::link;
 use mft::motion::MotionParams;
@@ -81,13 +81,8 @@ fn get(t: &[(String, f64)], k: &str) -> f64 {
 }
 
 #[test]
-fn every_pass_point_is_a_lin_target_at_standoff_pointing_at_the_surface() {
+fn every_pass_point_is_a_lin_target_at_standoff_pointing_at_the_surface_whatever_the_spin() {
     let path = cylinder_path(6, false);
-    let prog = program(&path);
-    let files = write_krl(&prog, &KrlOptions::default()).unwrap();
-    let src = &files[0].text;
-    let ts = targets(src);
-    assert_eq!(ts.len(), prog.poses.len(), "one PTP/LIN target per pose");
     let place = cylinder_cell().part_in_base();
     let standoff = MotionParams::default().standoff;
     // Scan targets visit the pass points in snake order.
@@ -99,18 +94,35 @@ fn every_pass_point_is_a_lin_target_at_standoff_pointing_at_the_surface() {
         }
         expected.extend(pts);
     }
-    let scans: Vec<usize> = prog.poses.iter().enumerate().filter(|(_, q)| q.source.is_some()).map(|(i, _)| i).collect();
-    assert_eq!(scans.len(), expected.len());
-    for (&i, q) in scans.iter().zip(expected) {
-        let t = &ts[i];
-        let p = DVec3::new(get(t, "X"), get(t, "Y"), get(t, "Z"));
-        let want = place.transform_point3(q.p + q.n * standoff);
-        assert!(p.distance(want) < 0.01, "target {i}: {p} vs {want}");
-        let r = matrix_from_abc([get(t, "A"), get(t, "B"), get(t, "C")]);
-        let n = place.transform_vector3(q.n);
-        let angle = r.z_axis.dot(-n).clamp(-1.0, 1.0).acos().to_degrees();
-        assert!(angle < 0.1, "target {i}: tool z is {angle}° off −N");
+    let mut spins_seen = Vec::new();
+    for spin in [Spin::Free, Spin::Follow, Spin::Fixed(0.0), Spin::Fixed(-75.0)] {
+        let config = ConfigParams { spin, ..ConfigParams::default() };
+        let prog = plan_program(&path, None, &cylinder_cell(), &MotionParams::default(), &config)
+            .unwrap_or_else(|e| panic!("{spin}: {e}"));
+        let files = write_krl(&prog, &KrlOptions::default()).unwrap();
+        let ts = targets(&files[0].text);
+        assert_eq!(ts.len(), prog.poses.len(), "{spin}: one PTP/LIN target per pose");
+        let scans: Vec<usize> =
+            prog.poses.iter().enumerate().filter(|(_, q)| q.source.is_some()).map(|(i, _)| i).collect();
+        assert_eq!(scans.len(), expected.len());
+        for (&i, q) in scans.iter().zip(&expected) {
+            let t = &ts[i];
+            let p = DVec3::new(get(t, "X"), get(t, "Y"), get(t, "Z"));
+            let want = place.transform_point3(q.p + q.n * standoff);
+            assert!(p.distance(want) < 0.01, "{spin}: target {i}: {p} vs {want}");
+            let r = matrix_from_abc([get(t, "A"), get(t, "B"), get(t, "C")]);
+            let n = place.transform_vector3(q.n);
+            let angle = r.z_axis.dot(-n).clamp(-1.0, 1.0).acos().to_degrees();
+            assert!(angle < 0.1, "{spin}: target {i}: tool z is {angle}° off −N");
+        }
+        // The tool x of the first scan target: the spins differ only there.
+        spins_seen
+            .push(matrix_from_abc([get(&ts[scans[0]], "A"), get(&ts[scans[0]], "B"), get(&ts[scans[0]], "C")]).x_axis);
     }
+    // fixed:-75 turns the tool 75° from fixed:0 about its axis (the spin is
+    // in the program, not dropped on the way to the KRL).
+    let turned = spins_seen[2].dot(spins_seen[3]).clamp(-1.0, 1.0).acos().to_degrees();
+    assert!((turned - 75.0).abs() < 0.1, "fixed:0 and fixed:-75 are {turned}° apart");
 }
 
 #[test]

@@ -1,85 +1,96 @@
 //! The default cell puts the sample winglet in reach of the KR16 L6-2: the
-//! planned rasters at 29.4 mm from edges #1 and #3 (`mft::plan::raster`, as
-//! `mft raster --edge N --step 29.4 --krl` plans them), 35 mm standoff, are
-//! solved in one configuration with no joint jump and no pose dropped, their
-//! links tested against the winglet mesh; from edges #2 and #4 the passes
-//! meet the wrist singularity (README, "Limits").
+//! planned rasters at 29.4 mm from each of the four edges (`mft::plan::raster`,
+//! as `mft raster --edge N --step 29.4 --krl` plans them), 35 mm standoff, at
+//! 100 and 300 mm/s, are solved with the free spin (the default) in one
+//! configuration with no unreachable pose, no joint jump, A5 clear of the
+//! singularity margin and every joint within its rated speed, their links
+//! tested against the winglet mesh. Curves at 50 mm from each edge and the
+//! spirals around the holes: `examples/winglet_reach.rs` (BENCHMARKS.md).
 
 mod common;
 
 use common::meshes::load;
+use mft::geom::frames::Spin;
 use mft::mesh::Part;
 use mft::motion::MotionParams;
 use mft::path::Path;
 use mft::plan::{raster, RasterParams};
 use mft::robot::cell::Cell;
 use mft::robot::config::ConfigParams;
+use mft::robot::reach::ReachStatus;
 use mft::robot::{plan_program, ProgramError, RobotProgram};
 
 fn winglet_raster(part: &Part, edge: usize) -> Path {
     raster(part, &RasterParams::new(edge, 29.4)).unwrap_or_else(|e| panic!("edge #{edge}: {e}"))
 }
 
-fn program(part: &Part, path: &Path, motion: &MotionParams) -> Result<RobotProgram, ProgramError> {
-    plan_program(path, Some(&part.mesh), &Cell::default_cell(), motion, &ConfigParams::default())
+fn program(part: &Part, path: &Path, motion: &MotionParams, spin: Spin) -> Result<RobotProgram, ProgramError> {
+    let config = ConfigParams { spin, ..ConfigParams::default() };
+    plan_program(path, Some(&part.mesh), &Cell::default_cell(), motion, &config)
 }
 
 /// Checks a program solved from `path`: every path point is a pose, one
-/// configuration throughout, no joint jump, A5 clear of the singularity.
-fn assert_reached(path: &Path, program: &RobotProgram) {
+/// configuration throughout, no joint jump, A5 clear of the singularity
+/// margin, the joints within their limits and rated speeds, and no pose
+/// reported unreachable.
+fn assert_reached(what: &str, path: &Path, program: &RobotProgram) {
     let scans = program.poses.iter().filter(|q| q.source.is_some()).count();
-    assert_eq!(scans, path.points().count(), "every point is a pose");
-    assert!(program.jumps.is_empty(), "joint jumps: {:?}", &program.jumps[..program.jumps.len().min(5)]);
-    for q in &program.poses {
-        assert_eq!(program.robot.status(&q.joints), program.status, "one configuration throughout");
-        assert!(q.joints[4].abs() >= 5.0 && program.robot.within_limits(&q.joints));
+    assert_eq!(scans, path.points().count(), "{what}: every point is a pose");
+    assert!(program.jumps.is_empty(), "{what}: joint jumps: {:?}", &program.jumps[..program.jumps.len().min(5)]);
+    let fast = &program.axis_overspeed;
+    assert!(fast.is_empty(), "{what}: {} moves over a rated speed: {:?}", fast.len(), &fast[..fast.len().min(5)]);
+    let margin = ConfigParams::default().singularity_margin;
+    for (i, q) in program.poses.iter().enumerate() {
+        assert_eq!(program.robot.status(&q.joints), program.status, "{what}: pose {i}: one configuration throughout");
+        assert!(q.joints[4].abs() >= margin, "{what}: pose {i}: A5 = {:.2}°", q.joints[4]);
+        assert!(program.robot.within_limits(&q.joints), "{what}: pose {i}: {:?}", q.joints);
     }
+    let unreachable = program.reach.poses.iter().filter(|r| r.status == ReachStatus::Unreachable).count();
+    assert_eq!(unreachable, 0, "{what}: poses reported unreachable");
 }
 
 #[test]
-fn default_cell_reaches_the_winglet_raster_from_edge_1_in_one_configuration() {
+fn the_winglet_rasters_from_all_four_edges_are_reached_at_100_and_300_mm_per_s() {
     let part = load("winglet_holes.stl");
-    let path = winglet_raster(&part, 1);
-    // The figures BENCHMARKS.md gives ("Robot output"): 44 passes, 16,452
-    // points, 17,292 poses with the links (smooth normals, the default).
-    assert_eq!((path.passes.len(), path.points().count()), (44, 16452));
-    let program = program(&part, &path, &MotionParams::default()).unwrap_or_else(|e| panic!("{e}"));
-    assert_reached(&path, &program);
-    assert_eq!(program.poses.len(), 17292);
-}
-
-#[test]
-fn default_cell_reaches_the_winglet_raster_from_edge_3_in_one_configuration() {
-    let part = load("winglet_holes.stl");
-    let path = winglet_raster(&part, 3);
-    let program = program(&part, &path, &MotionParams::default()).unwrap_or_else(|e| panic!("{e}"));
-    assert_reached(&path, &program);
-}
-
-#[test]
-fn from_edges_2_and_4_the_default_tool_meets_the_wrist_singularity() {
-    let part = load("winglet_holes.stl");
-    for edge in [2, 4] {
+    for edge in 1..=4 {
         let path = winglet_raster(&part, edge);
-        let e = program(&part, &path, &MotionParams::default()).err().unwrap_or_else(|| panic!("edge #{edge} solved"));
-        assert!(e.to_string().contains("within the singularity margin"), "edge #{edge}: {e}");
+        if edge == 1 {
+            // The figures BENCHMARKS.md gives ("Robot output"): 44 passes,
+            // 16,452 points (smooth normals, the default).
+            assert_eq!((path.passes.len(), path.points().count()), (44, 16452));
+        }
+        for speed in [100.0, 300.0] {
+            let what = format!("edge #{edge} at {speed} mm/s");
+            let motion = MotionParams { speed, ..MotionParams::default() };
+            let p = program(&part, &path, &motion, Spin::Free).unwrap_or_else(|e| panic!("{what}: {e}"));
+            assert_reached(&what, &path, &p);
+        }
     }
 }
 
 #[test]
-fn travel_twist_is_reported_not_dropped() {
-    // With x along travel the tool turns 180° between snake passes: from
-    // edge #1 a pose goes out of reach and the error names it; from edge #3
-    // with facet normals every pose is solved and the wrist's turns are
-    // reported as jumps (with smooth normals pose 425 is out of reach).
+fn without_the_free_spin_edges_2_and_4_meet_the_wrist_singularity() {
+    // The steady frame (fixed:0, the spin before issue 14's free spin) from
+    // edge #4: the error names the pose, the reach of every pose comes with
+    // it, and the message offers the free spin first.
     let part = load("winglet_holes.stl");
-    let travel = MotionParams { twist: mft::geom::frames::Twist::Travel, ..MotionParams::default() };
-    let e = program(&part, &winglet_raster(&part, 1), &travel).expect_err("edge #1 with the travel twist solved");
+    let path = winglet_raster(&part, 4);
+    let e = program(&part, &path, &MotionParams::default(), Spin::Fixed(0.0)).expect_err("edge #4 solved");
     let text = e.to_string();
-    assert!(text.starts_with("pass ") && text.contains("cannot be reached"), "{text}");
-    let facet = RasterParams { normals: mft::plan::Normals::Facet, ..RasterParams::new(3, 29.4) };
-    let path = raster(&part, &facet).unwrap_or_else(|e| panic!("edge #3: {e}"));
-    let p = program(&part, &path, &travel).unwrap_or_else(|e| panic!("edge #3 with the travel twist: {e}"));
-    assert_eq!(p.poses.iter().filter(|q| q.source.is_some()).count(), path.points().count(), "no pose dropped");
-    assert!(!p.jumps.is_empty(), "the half turns between passes are reported as joint jumps");
+    assert!(text.contains("within the singularity margin") && text.contains("let the spin be free"), "{text}");
+    let ProgramError::Unreachable { reach, .. } = e else { panic!("{text}") };
+    let unreachable = reach.poses.iter().filter(|r| r.status == ReachStatus::Unreachable).count();
+    assert!(unreachable > 0, "{text}: no pose reported unreachable");
+    assert_eq!(reach.poses.len(), reach.sources.len());
+}
+
+#[test]
+fn the_follow_spin_is_reported_not_dropped() {
+    // With x along travel the tool turns 180° between snake passes: from
+    // edge #1 a pose meets the wrist singularity and the error names it.
+    let part = load("winglet_holes.stl");
+    let e = program(&part, &winglet_raster(&part, 1), &MotionParams::default(), Spin::Follow)
+        .expect_err("edge #1 with the follow spin solved");
+    let text = e.to_string();
+    assert!(text.contains("(pose ") && text.contains("cannot be reached"), "{text}");
 }

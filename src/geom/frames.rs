@@ -21,6 +21,63 @@ pub enum Twist {
     Minimal,
 }
 
+/// The tool's rotation about its own axis (z, toward the surface), for a
+/// tool symmetric about it (a probe, a nozzle): the robot program chooses
+/// it; the tool axis and the TCP do not depend on it.
+///
+/// In JSON `"free"`, `"follow"` or `{"fixed": DEG}`; on the command line
+/// `free`, `follow` or `fixed:DEG` ([`Spin::from_str`](std::str::FromStr)).
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify))]
+#[serde(rename_all = "lowercase")]
+pub enum Spin {
+    /// Chosen by the robot program, smoothly along each pass and across the
+    /// links, to keep the wrist clear of its singularity, the joints inside
+    /// their limits and below their rated speeds, with the least turning.
+    #[default]
+    Free,
+    /// Tool x along the travel direction at every point (Eq. 13).
+    Follow,
+    /// No turning about the tool axis (the steady frame: each point's x is
+    /// the previous x laid into the new tangent plane, from pass to pass),
+    /// with x at this angle (degrees, about the tool z) from the travel
+    /// direction at the first point.
+    Fixed(f64),
+}
+
+impl std::str::FromStr for Spin {
+    type Err = String;
+
+    /// `free`, `follow` or `fixed:DEG`.
+    fn from_str(s: &str) -> Result<Spin, String> {
+        let bad = || format!("spin {s:?}: expected free, follow or fixed:DEG (degrees about the tool axis)");
+        match s {
+            "free" => Ok(Spin::Free),
+            "follow" => Ok(Spin::Follow),
+            _ => match s.strip_prefix("fixed:").map(str::parse::<f64>) {
+                Some(Ok(deg)) if deg.is_finite() => Ok(Spin::Fixed(deg)),
+                _ => Err(bad()),
+            },
+        }
+    }
+}
+
+impl std::fmt::Display for Spin {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        match self {
+            Spin::Free => f.write_str("free"),
+            Spin::Follow => f.write_str("follow"),
+            Spin::Fixed(deg) => write!(f, "fixed:{deg}"),
+        }
+    }
+}
+
+/// The signed angle (radians) about unit `z` from `a` to `b` (both taken
+/// perpendicular to `z`).
+pub fn angle_about(z: DVec3, a: DVec3, b: DVec3) -> f64 {
+    libm::atan2(z.dot(a.cross(b)), a.dot(b) - z.dot(a) * z.dot(b))
+}
+
 /// Eq. 13: unit travel directions of a polyline, central differences inside,
 /// one-sided at the ends. A single point (or coincident neighbours) gets zero.
 pub fn travel_directions(points: &[DVec3]) -> Vec<DVec3> {
@@ -197,6 +254,27 @@ mod tests {
             let exact = DVec3::new(a.cos(), 0.0, -a.sin());
             assert!((*ti - exact).length() < 1e-12);
         }
+    }
+
+    #[test]
+    fn spin_reads_and_writes_as_on_the_command_line() {
+        for (text, spin) in [("free", Spin::Free), ("follow", Spin::Follow), ("fixed:-30.5", Spin::Fixed(-30.5))] {
+            assert_eq!(text.parse::<Spin>(), Ok(spin));
+            assert_eq!(spin.to_string(), text);
+        }
+        for bad in ["", "fixed", "fixed:", "fixed:inf", "spin", "Free"] {
+            let e = bad.parse::<Spin>().unwrap_err();
+            assert!(e.contains("free, follow or fixed:DEG"), "{e}");
+        }
+        let json = serde_json::to_string(&[Spin::Free, Spin::Follow, Spin::Fixed(30.0)]).unwrap();
+        assert_eq!(json, r#"["free","follow",{"fixed":30.0}]"#);
+    }
+
+    #[test]
+    fn angle_about_is_signed_by_the_axis() {
+        let a = angle_about(DVec3::Z, DVec3::X, DVec3::Y);
+        assert!((a - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        assert!((angle_about(-DVec3::Z, DVec3::X, DVec3::Y) + std::f64::consts::FRAC_PI_2).abs() < 1e-12);
     }
 
     #[test]

@@ -7,7 +7,7 @@ use glam::{DMat3, DQuat, DVec3};
 
 use super::smooth::smooth_normals;
 use super::{MotionError, MotionParams, Order, Portion, Source, Waypoint};
-use crate::geom::frames::tool_rotations;
+use crate::geom::frames::{tool_rotations, Twist};
 use crate::geom::triangle::line_crosses_triangle;
 use crate::mesh::Mesh;
 use crate::path::{Path, PoseKind};
@@ -85,7 +85,9 @@ fn scan_portions(path: &Path, params: &MotionParams) -> Result<Vec<(Portion, usi
         for (j, pts) in segments {
             let ps: Vec<DVec3> = pts.iter().map(|q| q.1).collect();
             let ns = smooth_normals(&ps, &pts.iter().map(|q| q.2).collect::<Vec<_>>(), params.smooth_normals);
-            let rs = tool_rotations(&ps, &ns, params.twist, seed);
+            // The steady frame; the robot program turns it about the tool axis
+            // as its spin asks (`robot::spin`).
+            let rs = tool_rotations(&ps, &ns, Twist::Minimal, seed);
             seed = rs.last().map(|r| r.x_axis);
             let waypoints = pts
                 .iter()

@@ -9,7 +9,6 @@ pub mod timing;
 
 use glam::{DMat3, DVec3};
 
-use crate::geom::frames::Twist;
 use crate::path::PoseKind;
 
 /// The motion request, shared by the CLI and the wasm surface.
@@ -36,8 +35,6 @@ pub struct MotionParams {
     pub link_spacing: f64,
     /// Pass order.
     pub order: Order,
-    /// Rotation about the normal.
-    pub twist: Twist,
     /// Tool axes averaged along each scan over this many mm (0: the normals
     /// of the path, as planned: `params.normals`). See [`smooth`].
     pub smooth_normals: f64,
@@ -55,7 +52,6 @@ impl Default for MotionParams {
             retract: 50.0,
             link_spacing: 20.0,
             order: Order::Snake,
-            twist: Twist::Minimal,
             smooth_normals: 0.0,
         }
     }

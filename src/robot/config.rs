@@ -7,6 +7,7 @@
 use glam::DAffine3;
 
 use super::kinematics::{Joints, Robot};
+use crate::geom::frames::Spin;
 
 /// Configuration request, shared by the CLI and the wasm surface.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -19,19 +20,28 @@ pub struct ConfigParams {
     pub max_step: f64,
     /// Force this status S (0..7) instead of choosing the best.
     pub status: Option<u8>,
+    /// The tool's rotation about its axis (free: chosen to keep the wrist
+    /// clear; see [`Spin`]).
+    pub spin: Spin,
 }
 
 impl Default for ConfigParams {
     fn default() -> Self {
-        ConfigParams { singularity_margin: 5.0, max_step: 10.0, status: None }
+        ConfigParams { singularity_margin: 5.0, max_step: 10.0, status: None, spin: Spin::Free }
     }
 }
 
 impl ConfigParams {
-    /// Checks the margin lies in [0, 90) degrees and a forced status is one of 0..7.
+    /// Checks the margin lies in [0, 90) degrees, a forced status is one of
+    /// 0..7 and a fixed spin is a finite angle.
     pub fn validate(&self) -> Result<(), ConfigError> {
         if !(0.0..90.0).contains(&self.singularity_margin) {
             return Err(ConfigError::BadMargin(self.singularity_margin));
+        }
+        if let Spin::Fixed(deg) = self.spin {
+            if !deg.is_finite() {
+                return Err(ConfigError::BadSpin(deg));
+            }
         }
         match self.status {
             Some(s) if s > 7 => Err(ConfigError::BadStatus(s)),
@@ -78,6 +88,8 @@ pub enum ConfigError {
     BadStatus(u8),
     #[error("singularity_margin {0}° must lie in [0, 90)")]
     BadMargin(f64),
+    #[error("spin fixed:{0} is not a finite angle")]
+    BadSpin(f64),
     /// Pose `index` fails in every configuration; `status` is the one that
     /// got furthest and `why` what stops it there.
     #[error("pose {index} cannot be reached (best configuration S={status}: {why:?})")]

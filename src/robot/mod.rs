@@ -8,12 +8,14 @@ pub mod cell;
 pub mod config;
 pub mod kinematics;
 mod program;
+pub mod reach;
+pub mod spin;
 
 pub use program::{program, Program, ProgramRequest, Warning};
 
 use glam::{DAffine3, DMat3, DVec3};
 
-use crate::geom::frames::abc_from_matrix;
+use crate::geom::frames::{abc_from_matrix, Spin};
 use crate::mesh::Mesh;
 use crate::motion::speed::Timed;
 use crate::motion::{
@@ -25,6 +27,8 @@ use crate::path::{Path, Pose, PoseKind, Toolpath};
 use cell::{Cell, CellError};
 use config::{choose, ConfigError, ConfigParams, Jump, Obstruction};
 use kinematics::{turn, Joints, Robot};
+use reach::{pose_reach, Reach};
+use spin::{spin_angles, turn_waypoints};
 
 /// One robot pose: TCP in the robot base frame, KUKA A, B, C (deg), joints,
 /// time and speed, and the pass point it scans (if any).
@@ -59,6 +63,8 @@ pub struct RobotProgram {
     /// speed at the planned timing (`step` is the asked speed, deg/s).
     pub axis_overspeed: Vec<Jump>,
     pub motion: MotionParams,
+    /// The reach of every pose ([`reach`]).
+    pub reach: Reach,
 }
 
 /// Errors planning the robot program.
@@ -72,9 +78,42 @@ pub enum ProgramError {
     Config(ConfigError),
     #[error(transparent)]
     Krl(#[from] crate::export::krl::KrlError),
-    /// A pose no configuration reaches, named by pass and point.
-    #[error("{what} cannot be reached (best configuration S={status}): {why}; {hint}")]
-    Unreachable { what: String, status: u8, why: String, hint: String },
+    /// A pose no configuration reaches, named by pass and point, with the
+    /// reach of every pose in the configuration that got furthest.
+    /// `remedy` is what the user may change; `spin_free` whether the spin
+    /// was free (if not, freeing it is the first thing to try).
+    #[error("{what} cannot be reached (best configuration S={status}): {why}; {}{remedy}", if *spin_free { "" } else { "let the spin be free, or " })]
+    Unreachable { what: String, status: u8, why: String, remedy: Remedy, spin_free: bool, reach: Box<Reach> },
+}
+
+/// What a user may change to bring an unreachable pose into reach (its
+/// `Display` names the request's fields; a front end words it with its
+/// own controls).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify))]
+#[serde(rename_all = "snake_case")]
+pub enum Remedy {
+    /// The wrist centre is beyond the arm's reach.
+    MovePartCloser,
+    /// The wrist centre is too close to the shoulder.
+    MovePartAway,
+    /// A joint would leave its limits.
+    TiltOrMovePart,
+    /// The tool points along the forearm (A5 inside the singularity margin).
+    LowerMarginOrTiltPart,
+}
+
+impl std::fmt::Display for Remedy {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str(match self {
+            Remedy::MovePartCloser => "move the part closer to the robot (cell \"part\" X, Y, Z)",
+            Remedy::MovePartAway => "move the part away from the robot (cell \"part\")",
+            Remedy::TiltOrMovePart => "tilt or move the part (cell \"part\" A, B, C) or rotate the tool frame",
+            Remedy::LowerMarginOrTiltPart => {
+                "lower the singularity margin, or tilt the part (cell \"part\" A, B, C) so the tool does not point along the forearm"
+            }
+        })
+    }
 }
 
 /// Links and times the path, places it in the cell, and solves every pose
@@ -87,38 +126,59 @@ pub fn plan_program(
     config: &ConfigParams,
 ) -> Result<RobotProgram, ProgramError> {
     let robot = cell.robot_model("cell")?;
-    let portions = link(path, mesh, motion)?;
-    let timing = time(&portions, motion);
+    config.validate().map_err(ProgramError::Config)?;
+    let mut portions = link(path, mesh, motion)?;
     let place = cell.part_in_base();
     let tool_inv = cell.tool_frame().inverse();
+    let (angles, free_status) = spin_angles(&portions, &robot, place, tool_inv, motion, config);
+    turn_waypoints(&mut portions, &angles);
+    let timing = time(&portions, motion);
     let tcps: Vec<DAffine3> =
         timing.waypoints.iter().map(|tw| place * DAffine3 { matrix3: tw.w.r, translation: tw.w.p }).collect();
-    // The tool may also be turned half a turn about its axis for the whole
-    // task (a line probe across the travel stays across it): tried when
-    // the first choice fails.
+    // A free spin was chosen for one S; following the travel, the tool may
+    // also be turned half a turn about its axis for the whole task (a line
+    // probe across the travel stays across it): tried when the first
+    // choice fails. A fixed spin is the user's.
+    let config = ConfigParams { status: free_status.or(config.status), ..config.clone() };
     let half_turn = DMat3::from_rotation_z(std::f64::consts::PI);
+    let attempts: &[bool] = if config.spin == Spin::Follow { &[false, true] } else { &[false] };
     let mut first_error = None;
     let mut solved = None;
-    for turned in [false, true] {
+    for &turned in attempts {
         let tcps_t: Vec<DAffine3> = tcps
             .iter()
             .map(|t| if turned { DAffine3 { matrix3: t.matrix3 * half_turn, translation: t.translation } } else { *t })
             .collect();
         let flanges: Vec<DAffine3> = tcps_t.iter().map(|t| *t * tool_inv).collect();
-        match choose(&robot, &flanges, config) {
+        match choose(&robot, &flanges, &config) {
             Ok(sol) => {
                 solved = Some((sol, tcps_t));
                 break;
             }
             Err(e) => {
-                first_error.get_or_insert(e);
+                first_error.get_or_insert((e, flanges));
             }
         }
     }
     let Some((solution, tcps)) = solved else {
-        return Err(match first_error.expect("two attempts were made") {
+        let (e, flanges) = first_error.expect("one attempt was made");
+        return Err(match e {
             ConfigError::Unreachable { index, status, why } => {
-                unreachable_error(path, &timing.waypoints, index, status, why, &robot)
+                let reach = Reach {
+                    status,
+                    poses: flanges
+                        .iter()
+                        .map(|f| {
+                            pose_reach(
+                                &robot,
+                                robot.opw.inverse(f)[status as usize].as_ref(),
+                                config.singularity_margin,
+                            )
+                        })
+                        .collect(),
+                    sources: timing.waypoints.iter().map(|tw| tw.w.source).collect(),
+                };
+                unreachable_error(path, &timing.waypoints, index, why, &robot, &config, reach)
             }
             other => ProgramError::Config(other),
         });
@@ -150,7 +210,13 @@ pub fn plan_program(
         })
         .collect();
     let axis_overspeed = overspeed(&robot, &poses);
+    let reach = Reach {
+        status: solution.status,
+        poses: poses.iter().map(|q| pose_reach(&robot, Some(&q.joints), config.singularity_margin)).collect(),
+        sources: poses.iter().map(|q| q.source).collect(),
+    };
     Ok(RobotProgram {
+        reach,
         axis_overspeed,
         turn: turn(&solution.joints[0]),
         status: solution.status,
@@ -196,9 +262,10 @@ fn unreachable_error(
     path: &Path,
     waypoints: &[TimedWaypoint],
     index: usize,
-    status: u8,
     why: Obstruction,
     robot: &Robot,
+    config: &ConfigParams,
+    reach: Reach,
 ) -> ProgramError {
     let name = |s: &Source| format!("pass {} point {}", path.passes[s.pass].index, s.point);
     let what = match &waypoints[index].w.source {
@@ -212,15 +279,13 @@ fn unreachable_error(
             }
         }
     };
-    let (why, hint) = match why {
-        Obstruction::OutOfReach { beyond } if beyond > 0.0 => (
-            format!("wrist centre {beyond:.0} mm beyond the arm's reach"),
-            "move the part closer to the robot (cell \"part\" X, Y, Z)".to_string(),
-        ),
-        Obstruction::OutOfReach { beyond } => (
-            format!("wrist centre {:.0} mm too close to the shoulder", -beyond),
-            "move the part away from the robot (cell \"part\")".to_string(),
-        ),
+    let (why, remedy) = match why {
+        Obstruction::OutOfReach { beyond } if beyond > 0.0 => {
+            (format!("wrist centre {beyond:.0} mm beyond the arm's reach"), Remedy::MovePartCloser)
+        }
+        Obstruction::OutOfReach { beyond } => {
+            (format!("wrist centre {:.0} mm too close to the shoulder", -beyond), Remedy::MovePartAway)
+        }
         Obstruction::Limit { axis, value } => (
             format!(
                 "A{} would be {value:.1}° outside {:.0}..{:.0}°",
@@ -228,12 +293,13 @@ fn unreachable_error(
                 robot.limits[axis].0,
                 robot.limits[axis].1
             ),
-            "tilt or move the part (cell \"part\" A, B, C) or rotate the tool frame".to_string(),
+            Remedy::TiltOrMovePart,
         ),
         Obstruction::Singular { a5 } => (
-            format!("A5 = {a5:.1}° within the singularity margin"),
-            "tilt the part so the tool does not point along the forearm, or lower --singularity-margin".to_string(),
+            format!("A5 = {a5:.1}° within the singularity margin of {:.1}°", config.singularity_margin),
+            Remedy::LowerMarginOrTiltPart,
         ),
     };
-    ProgramError::Unreachable { what, status, why, hint }
+    let spin_free = config.spin == Spin::Free;
+    ProgramError::Unreachable { what, status: reach.status, why, remedy, spin_free, reach: Box::new(reach) }
 }

@@ -8,13 +8,13 @@ use std::path::{Path as FsPath, PathBuf};
 use crate::output::write_folder;
 
 use mft::export::krl::KrlOptions;
-use mft::geom::frames::Twist;
+use mft::geom::frames::Spin;
 use mft::mesh::Mesh;
 use mft::motion::{MotionError, MotionParams};
 use mft::path::Path;
 use mft::robot::cell::Cell;
 use mft::robot::config::ConfigParams;
-use mft::robot::{program, ProgramError, ProgramRequest, Warning};
+use mft::robot::{program, ProgramError, ProgramRequest, Remedy, Warning};
 
 #[derive(clap::Args)]
 pub struct KrlArgs {
@@ -62,9 +62,12 @@ pub struct RobotArgs {
     /// point's normal as planned, smooth or facet: the planners' --normals).
     #[arg(long, value_name = "MM", default_value_t = MotionParams::default().smooth_normals)]
     smooth_normals: f64,
-    /// Rotation about the normal: `minimal` (steady wrist) or `travel` (x along travel).
-    #[arg(long, value_parser = ["minimal", "travel"])]
-    twist: Option<String>,
+    /// The tool's rotation about its axis: `free` (chosen to keep the wrist
+    /// clear of its singularity and the joints of their limits and rated
+    /// speeds, with the least turning), `follow` (tool x along the travel) or
+    /// `fixed:DEG` (no turning, x at DEG from the first travel direction).
+    #[arg(long, value_name = "free|follow|fixed:DEG", default_value_t = ConfigParams::default().spin)]
+    spin: Spin,
     /// Also write NAME.json: the path with its timed toolpath (robot base frame).
     #[arg(long)]
     json: bool,
@@ -107,14 +110,9 @@ pub fn program_request(a: &RobotArgs) -> Result<ProgramRequest, String> {
             accel: a.accel,
             retract: a.retract,
             smooth_normals: a.smooth_normals,
-            twist: match a.twist.as_deref() {
-                Some("travel") => Twist::Travel,
-                Some(_) => Twist::Minimal,
-                None => d.twist,
-            },
             ..d
         },
-        config: ConfigParams { singularity_margin: a.singularity_margin, ..ConfigParams::default() },
+        config: ConfigParams { singularity_margin: a.singularity_margin, spin: a.spin, ..ConfigParams::default() },
         krl: KrlOptions { name: a.name.clone(), axes: a.axes, max_lines: a.max_lines, ..KrlOptions::default() },
         cell: match &a.cell {
             Some(f) => Cell::from_file(f).map_err(|e| e.to_string())?,
@@ -131,6 +129,21 @@ fn message(e: ProgramError) -> String {
         // The motion fields the CLI sets have flags of the same names.
         ProgramError::Motion(MotionError::BadParameter { name, value, what }) => {
             format!("--{}={value}: {what}", name.replace('_', "-"))
+        }
+        // The remedies in the CLI's words.
+        ProgramError::Unreachable { what, status, why, remedy, spin_free, .. } => {
+            let remedy = match remedy {
+                Remedy::MovePartCloser => "move the part closer to the robot (the --cell file's \"part\" X, Y, Z)",
+                Remedy::MovePartAway => "move the part away from the robot (the --cell file's \"part\")",
+                Remedy::TiltOrMovePart => {
+                    "tilt or move the part (the --cell file's \"part\" A, B, C) or rotate its \"tool\" frame"
+                }
+                Remedy::LowerMarginOrTiltPart => {
+                    "lower --singularity-margin, or tilt the part (the --cell file's \"part\" A, B, C) so the tool does not point along the forearm"
+                }
+            };
+            let free = if spin_free { "" } else { "use --spin free, or " };
+            format!("{what} cannot be reached (best configuration S={status}): {why}; {free}{remedy}")
         }
         other => other.to_string(),
     }

@@ -145,6 +145,51 @@ fn json_option_writes_the_linked_toolpath() {
     let src = std::fs::read_to_string(d.join("out/P.src")).unwrap();
     assert_eq!(tp.poses.len(), src.lines().filter(|l| l.starts_with("LIN ") || l.starts_with("PTP ")).count());
     assert_eq!(linked.passes.len(), 2, "passes kept as they were");
+    // The reach of every pose beside the toolpath.
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.join("out/P.json")).unwrap()).unwrap();
+    let reach = v["toolpath"]["reach"]["poses"].as_array().expect("toolpath.reach.poses");
+    assert_eq!(reach.len(), tp.poses.len());
+    assert!(reach.iter().all(|r| r["status"].is_string() && r["margin"].is_number()), "{:?}", &reach[0]);
+    assert_eq!(v["toolpath"]["reach"]["summary"]["unreachable"], 0);
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn spin_is_read_as_free_follow_or_fixed_and_a_bad_one_is_refused() {
+    let d = plate_and_cell("spin");
+    for spin in ["free", "follow", "fixed:30"] {
+        let (code, _, err) = run(&d, &["krl", "plate.json", "-o", spin, "--cell", "cell.json", "--spin", spin]);
+        assert_eq!(code, 0, "{spin}: {err}");
+    }
+    let a = std::fs::read_to_string(d.join("fixed:30/MFT_PATH.src")).unwrap();
+    let b = std::fs::read_to_string(d.join("follow/MFT_PATH.src")).unwrap();
+    assert_ne!(a, b, "the spin reaches the KRL");
+    let (code, _, err) = run(&d, &["krl", "plate.json", "-o", "bad", "--cell", "cell.json", "--spin", "fixed:x"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--spin") && err.contains("free, follow or fixed:DEG"), "{err}");
+    assert!(!d.join("bad").exists());
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn the_winglet_from_edge_4_is_reached_with_the_free_spin_and_refused_without_it() {
+    // The command: `mft raster winglet_holes.stl --edge 4 --step
+    // 29.4 --speed 300 --krl DIR`. With the steady frame (fixed:0) a pose
+    // meets the wrist singularity; the message names the CLI's flags.
+    let d = scratch("winglet-spin");
+    let mesh = mesh_path("winglet_holes.stl");
+    let mesh = mesh.to_str().unwrap();
+    let args = ["raster", mesh, "--edge", "4", "--step", "29.4", "--speed", "300", "-o", "path.json", "--krl"];
+    let (code, _, err) = run(&d, &[&args[..], &["out", "--spin", "fixed:0"]].concat());
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("within the singularity margin of 5.0°; use --spin free, or lower --singularity-margin"),
+        "{err}"
+    );
+    assert!(err.trim_end().lines().count() == 1 && !d.join("out").exists(), "{err}");
+    let (code, out, err) = run(&d, &[&args[..], &["free"]].concat());
+    assert_eq!(code, 0, "{err}");
+    assert!(d.join("free/MFT_PATH.src").exists(), "{out}");
     let _ = std::fs::remove_dir_all(&d);
 }
 

@@ -104,6 +104,21 @@ pub struct Program {
     pub warnings: Vec<Warning>,
 }
 
+impl Program {
+    /// The path file of the linked path (`linked`) with the reach of every
+    /// pose beside its toolpath: `"toolpath": {"poses": [...], "reach":
+    /// {"summary": {"ok": N, "near_singularity": N, "near_limit": N,
+    /// "unreachable": 0, "least_margin": DEG}, "poses": [{"status": "ok",
+    /// "margin": DEG, "axis": 5}, ...]}}`, one entry a pose (what `mft krl
+    /// --json` writes).
+    pub fn json(&self) -> String {
+        let mut v: serde_json::Value = serde_json::from_str(&self.linked.to_json()).expect("the path file is JSON");
+        let reach = &self.solved.reach;
+        v["toolpath"]["reach"] = serde_json::json!({ "summary": reach.summary(), "poses": reach.poses });
+        serde_json::to_string(&v).expect("the program JSON is always serialisable")
+    }
+}
+
 /// The robot program of `path`: checks `request` ([`ProgramRequest::validate`]),
 /// links, times and solves the path in the request's cell
 /// ([`plan_program`]; links avoid `mesh` when given, else the path's own
@@ -248,6 +263,22 @@ mod tests {
         assert_eq!(p.linked.passes, path.passes);
         assert_eq!(p.linked.toolpath, Some(solved.toolpath()));
         assert_eq!(p.warnings.len(), solved.jumps.len() + solved.axis_overspeed.len());
+    }
+
+    #[test]
+    fn the_json_has_the_reach_of_every_pose() {
+        let (path, mesh) = plate_raster();
+        let p = program(&path, Some(&mesh), &plate_request()).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&p.json()).unwrap();
+        let poses = v["toolpath"]["reach"]["poses"].as_array().unwrap();
+        assert_eq!(poses.len(), p.solved.poses.len());
+        assert_eq!(v["toolpath"]["poses"].as_array().unwrap().len(), poses.len());
+        let first = &p.solved.reach.poses[0];
+        assert_eq!(poses[0]["status"], serde_json::to_value(first.status).unwrap());
+        assert_eq!(poses[0]["margin"], first.margin.unwrap());
+        let ok = poses.iter().filter(|q| q["status"] == "ok").count();
+        assert_eq!(v["toolpath"]["reach"]["summary"]["ok"], ok);
+        assert_eq!(Path::from_json(&p.json()).unwrap(), p.linked, "readers take the file as the path");
     }
 
     #[test]

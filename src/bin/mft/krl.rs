@@ -166,12 +166,13 @@ pub fn make_program(
     request: &ProgramRequest,
 ) -> Result<MadeProgram, String> {
     let p = program(path, mesh, request).map_err(message)?;
+    let json = a.json.then(|| p.json());
     let mut files: Vec<(String, String)> = p.files.into_iter().map(|f| (f.name, f.text)).collect();
     if a.csv {
         files.push((format!("{}.csv", p.name), p.csv));
     }
-    if a.json {
-        files.push((format!("{}.json", p.name), p.linked.to_json()));
+    if let Some(json) = json {
+        files.push((format!("{}.json", p.name), json));
     }
     let steps = p.warnings.iter().filter(|w| matches!(w, Warning::JointStep(_))).take(5);
     let fast = p.warnings.iter().filter(|w| matches!(w, Warning::AxisOverspeed(_))).take(5);

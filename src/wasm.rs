@@ -16,7 +16,7 @@ use crate::mesh::{load_bytes, LoadOptions, Part};
 use crate::path::Path;
 use crate::plan::PlanRequest;
 use crate::robot::{program, Program, ProgramRequest};
-use crate::view::{PartView, PathView, PickHit, ProgramSummary, ProgramView, DISPLAY_TRIANGLES};
+use crate::view::{PartView, PathView, PickHit, ProgramSummary, ProgramView, ReachView, DISPLAY_TRIANGLES};
 use js_sys::Function;
 use serde::de::DeserializeOwned;
 use tsify::{Ts, Tsify};
@@ -126,6 +126,20 @@ impl Planner {
     #[wasm_bindgen(js_name = programSummary)]
     pub fn program_summary(&self, request: Option<Ts<ProgramRequest>>) -> Result<Ts<ProgramSummary>, JsError> {
         Ok(ProgramSummary::new(&self.robot_program(request)?).into_ts()?)
+    }
+
+    /// The reach of every point of the path last planned in the program of
+    /// `request`: from its robot program, or, where a pose cannot be
+    /// reached, from the configuration that got furthest, with the failure.
+    /// Errors as `program` for anything else.
+    pub fn reach(&self, request: Option<Ts<ProgramRequest>>) -> Result<Ts<ReachView>, JsError> {
+        let (part, path) = self.planned()?;
+        let request: ProgramRequest = read(request, "robot program request")?;
+        let result = program(path, Some(&part.mesh), &request);
+        match ReachView::of_result(path, &result) {
+            Some(view) => Ok(view.into_ts()?),
+            None => Err(JsError::new(&result.err().map(|e| e.to_string()).unwrap_or_default())),
+        }
     }
 
     /// The triangle hit first by the ray `origin + t * direction` (t ≥ 0),

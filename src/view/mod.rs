@@ -12,4 +12,4 @@ mod program;
 pub use buffer::{F32Buffer, U32Buffer};
 pub use part::{DisplayView, EdgeView, LoopView, PartView, PickHit, DISPLAY_TRIANGLES};
 pub use path::{PassView, PathStats, PathView, SegmentView};
-pub use program::{ProgramSummary, ProgramView};
+pub use program::{ProgramSummary, ProgramView, ReachFailure, ReachView};

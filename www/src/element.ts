@@ -2,9 +2,9 @@
 // The page is one full-window element; host pages embed the same element
 // (library bundle) and drive it through its methods and events.
 import { KernelClient, Cancelled } from "./kernel-client";
-import { planRequest, programRequest, type UiParams } from "./params";
+import { planRequest, programRequest, reachMessage, type UiParams } from "./params";
 import type { Hit, MeshSummary, PathSummary } from "./protocol";
-import type { LoadOptions, PathView, PlanRequest, ProgramRequest, ProgramView, Toolpath } from "../pkg/mft";
+import type { LoadOptions, PathView, PlanRequest, ProgramRequest, ProgramView, ReachView, Toolpath } from "../pkg/mft";
 import { SessionStore } from "./session";
 import { baseName } from "./exports";
 import { View } from "./view";
@@ -233,6 +233,11 @@ export class MftPlanner extends HTMLElement {
     return this.client!.program(this.programRequest());
   }
 
+  /** The reach of the current path's points in its robot program (null before there is one, or when the program fails for another reason). */
+  get reach(): ReachView | null {
+    return this.results.reach;
+  }
+
   /** What the page shows of the current path: its kind and figures (null before a plan). */
   get pathSummary(): PathSummary | null {
     return this.path?.summary ?? null;
@@ -398,6 +403,7 @@ export class MftPlanner extends HTMLElement {
     this.path = path;
     this.results.robot = null;
     this.results.robotError = null;
+    this.results.reach = null;
     this.showResult();
     this.bridgePanel?.planChanged();
   }
@@ -439,12 +445,22 @@ export class MftPlanner extends HTMLElement {
     const path = this.path;
     this.results.robot = null;
     this.results.robotError = null;
+    this.results.reach = null;
     if (!path) return;
+    let reach: ReachView | null = null;
     try {
       const summary = await this.client!.programSummary(this.programRequest());
-      if (this.path === path) this.results.robot = summary;
+      if (this.path === path) [this.results.robot, reach] = [summary, summary.reach];
     } catch (e) {
-      if (this.path === path) this.results.robotError = e instanceof Error ? e.message : String(e);
+      const message = e instanceof Error ? e.message : String(e);
+      // A pose out of reach: where, in the page's words, and every point's reach to colour.
+      reach = await this.client!.reach(this.programRequest()).catch(() => null);
+      if (this.path === path)
+        this.results.robotError = reach?.failure ? reachMessage(reach.failure, this.params) : message;
+    }
+    if (this.path === path) {
+      this.results.reach = reach;
+      this.viewer?.setReach(reach?.points ?? null);
     }
     this.showResult();
   }

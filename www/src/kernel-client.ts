@@ -126,6 +126,11 @@ export class KernelClient {
     return (await this.call({ op: "programSummary", request })).value;
   }
 
+  /** The reach of every point of the path planned last, also when a pose cannot be reached (then with the failure). */
+  async reach(request: ProgramRequest): Promise<Answers["reach"]> {
+    return (await this.call({ op: "reach", request })).value;
+  }
+
   async pick(origin: Vec3, direction: Vec3): Promise<Answers["pick"]> {
     return (await this.call({ op: "pick", origin, direction })).value;
   }

@@ -72,6 +72,8 @@ async function answer(p: Planner, req: Exclude<Request, { op: "display" }>): Pro
       return p.program(req.request);
     case "programSummary":
       return p.programSummary(req.request);
+    case "reach":
+      return p.reach(req.request);
     case "pick":
       return p.pick(...req.origin, ...req.direction);
   }

@@ -1,7 +1,7 @@
 // The parameters panel: the Part section's edge buttons and the Plan section
 // (path kind, edges, spiral centre, the planner's and the motion fields),
 // kept in step with the parameters they edit.
-import { FIELDS, checkField, checkRequest, initialParams, type UiParams } from "./params";
+import { FIELDS, checkField, checkRequest, initialParams, type SpinChoice, type UiParams } from "./params";
 import type { MeshSummary } from "./protocol";
 import type { Defaults, Normals, PathKind } from "../pkg/mft";
 import { esc, fmt, Panel } from "./template";
@@ -61,6 +61,11 @@ export class ParamsPanel extends Panel<ParamsHost> {
       this.params.normals = (e.target as HTMLSelectElement).value as Normals;
       this.sync();
     });
+    this.$<HTMLSelectElement>("#spin").addEventListener("change", (e) => {
+      this.params.spin = (e.target as HTMLSelectElement).value as SpinChoice;
+      this.sync();
+      this.host.motionChanged();
+    });
     this.$<HTMLSelectElement>("#centreOf").addEventListener("change", (e) => {
       const v = (e.target as HTMLSelectElement).value;
       this.params.centreHole = v === "point" ? null : Number(v);
@@ -84,7 +89,7 @@ export class ParamsPanel extends Panel<ParamsHost> {
         if (!err) {
           this.params.values[f.key] = el.value.trim() === "" ? null : Number(el.value);
           this.host.changed(this.params);
-          if (f.group === "motion") this.host.motionChanged();
+          if (f.group !== "plan") this.host.motionChanged();
         }
       });
       el.addEventListener("keydown", (e) => {
@@ -123,6 +128,10 @@ export class ParamsPanel extends Panel<ParamsHost> {
         if (v !== "smooth" && v !== "facet")
           throw new Error(`plan: normals must be "smooth" or "facet" (got ${JSON.stringify(v)})`);
         this.params.normals = v;
+      } else if (k === "spin") {
+        if (v !== "free" && v !== "follow" && v !== "fixed")
+          throw new Error(`plan: spin must be "free", "follow" or "fixed" (got ${JSON.stringify(v)})`);
+        this.params.spin = v;
       } else {
         const f = FIELDS.find((f) => f.key === k || f.wire === k);
         if (!f) throw new Error(`plan: unknown parameter "${k}"`);
@@ -159,6 +168,8 @@ export class ParamsPanel extends Panel<ParamsHost> {
     const mesh = this.host.mesh();
     this.$<HTMLSelectElement>("#kind").value = p.kind;
     this.$<HTMLSelectElement>("#normals").value = p.normals;
+    this.$<HTMLSelectElement>("#spin").value = p.spin;
+    this.$<HTMLInputElement>("#f-spin_angle").disabled = p.spin !== "fixed";
     const edges = mesh?.edges ?? [];
     const opts = (sel: number | null) =>
       `<option value="">—</option>` +

@@ -1,14 +1,16 @@
 // The parameters panel's fields: units, limits and validation, their
 // initial values (the library's defaults), and the mapping to the library's
 // requests (PlanRequest, ProgramRequest: the same the CLI reads).
-import type { Defaults, Normals, PathKind, PlanRequest, ProgramRequest } from "../pkg/mft";
+import type { Defaults, Normals, PathKind, PlanRequest, ProgramRequest, ReachFailure } from "../pkg/mft";
 
 export interface Field {
   key: string;
   /** Name in the library's parameter struct. */
   wire: string;
-  /** "plan": the planner's struct; "motion": speed, ramps and robot output. */
-  group: "plan" | "motion";
+  /** "plan": the planner's struct; "motion": speed, ramps and robot output
+   *  (`ProgramRequest.motion`); "robot": how the robot takes each pose
+   *  (`ProgramRequest.config`). */
+  group: "plan" | "motion" | "robot";
   label: string;
   unit: string;
   min: number;
@@ -34,6 +36,15 @@ const PAGE_INITIAL = { distance: 50, d1: 200, d2: 200 };
 /** The motion defaults (every field is there: the library gives them all). */
 const motion = (d: Defaults) => d.program.motion ?? {};
 
+/** The configuration defaults. */
+const config = (d: Defaults) => d.program.config ?? {};
+
+/** The angle a fixed spin starts with (the library's fixed spin, when it is the default). */
+const fixedSpin = (d: Defaults) => {
+  const s = config(d).spin;
+  return typeof s === "object" && s !== null && "fixed" in s ? s.fixed : 0;
+};
+
 // One field a line, so that the fields read as a table:
 // prettier-ignore
 export const FIELDS: Field[] = [
@@ -49,6 +60,8 @@ export const FIELDS: Field[] = [
   { key: "standoff", wire: "standoff", group: "motion", label: "Standoff", unit: "mm", min: 0, max: 1e4, minInclusive: true, initial: (d) => motion(d).standoff ?? null, kinds: ALL, help: "Tool centre point distance from the surface along the normal." },
   { key: "speed", wire: "speed", group: "motion", label: "Speed", unit: "mm/s", min: 0, max: 2000, minInclusive: false, initial: (d) => motion(d).speed ?? null, kinds: ALL, help: "Scan speed along the passes (KUKA $VEL.CP ≤ 2 m/s)." },
   { key: "acceleration", wire: "accel", group: "motion", label: "Acceleration", unit: "mm/s²", min: 0, max: 1e5, minInclusive: false, initial: (d) => motion(d).accel ?? null, kinds: ALL, help: "Path acceleration limit for the ramps ($ACC.CP)." },
+  { key: "singularity_margin", wire: "singularity_margin", group: "robot", label: "Singularity margin", unit: "°", min: 0, max: 89.9, minInclusive: true, initial: (d) => config(d).singularity_margin ?? null, kinds: ALL, help: "Smallest |A5| the robot may take: the wrist singularity is A5 = 0." },
+  { key: "spin_angle", wire: "spin_angle", group: "robot", label: "Fixed spin angle", unit: "°", min: -360, max: 360, minInclusive: true, initial: fixedSpin, kinds: ALL, help: "With Spin fixed: the tool's x at this angle about its axis from the first travel direction, then held (no turning about the axis)." },
   { key: "smooth_normals", wire: "smooth_normals", group: "motion", label: "Smooth tool axis over", unit: "mm", min: 0, max: 1e4, minInclusive: true, initial: (d) => motion(d).smooth_normals ?? null, kinds: ALL, help: "Average the tool axis along each scan over this length (0: each point's own normal, as the Tool axis field chose it)." },
 ];
 
@@ -61,8 +74,13 @@ export interface UiParams {
   centreHole: number | null;
   /** The tool axis: "smooth" (the facet's vertex normals interpolated) or "facet" (the paper's facet normals). */
   normals: Normals;
+  /** The tool's rotation about its axis: "free" (chosen to keep the wrist clear), "follow" (x along the travel) or "fixed" (at the Fixed spin angle). */
+  spin: SpinChoice;
   values: Record<string, number | null>;
 }
+
+/** The Spin field's choices. */
+export type SpinChoice = "free" | "follow" | "fixed";
 
 /** The parameters the page starts with: no picks, each field at its initial value (none before the defaults are known). */
 export function initialParams(d: Defaults | null): UiParams {
@@ -73,8 +91,16 @@ export function initialParams(d: Defaults | null): UiParams {
     centre: null,
     centreHole: null,
     normals: d ? d.raster.normals : "smooth",
+    spin: spinChoice(d),
     values: Object.fromEntries(FIELDS.map((f) => [f.key, d ? f.initial(d) : null])),
   };
+}
+
+/** The Spin field's choice of the library's default spin. */
+function spinChoice(d: Defaults | null): SpinChoice {
+  const s = d ? config(d).spin : "free";
+  if (s === "follow" || s === "free") return s;
+  return s === undefined ? "free" : "fixed";
 }
 
 /** One-line problem with a field's text, or null when it is fine. */
@@ -125,9 +151,30 @@ export function planRequest(p: UiParams): PlanRequest {
   return out as unknown as PlanRequest;
 }
 
-/** The robot program request of the parameters: `{ motion, krl: { name } }` (as `mft krl` takes it). */
+/** The robot program request of the parameters: `{ motion, config: { singularity_margin, spin }, krl: { name } }` (as `mft krl` takes it). */
 export function programRequest(p: UiParams, name: string): ProgramRequest {
   const motion: Record<string, unknown> = {};
   for (const f of FIELDS) if (f.group === "motion") motion[f.wire] = p.values[f.key];
-  return { motion, krl: { name } };
+  const spin = p.spin === "fixed" ? { fixed: p.values.spin_angle ?? 0 } : p.spin;
+  const config = { singularity_margin: p.values.singularity_margin, spin };
+  return { motion, config, krl: { name } } as unknown as ProgramRequest;
+}
+
+/** Why the robot program fails, in the page's words: the pose, what stops it, and the fields that help. */
+export function reachMessage(f: ReachFailure, p: UiParams): string {
+  const tips: string[] = [];
+  if (!f.spinFree) tips.push("set Spin to Free");
+  switch (f.remedy) {
+    case "lower_margin_or_tilt_part":
+      tips.push(`lower Singularity margin (now ${p.values.singularity_margin ?? "?"}°)`);
+      break;
+    case "move_part_closer":
+    case "move_part_away":
+    case "tilt_or_move_part":
+      tips.push("lower Standoff");
+      break;
+  }
+  const where = f.remedy === "lower_margin_or_tilt_part" ? "" : "; the part's place in the built-in cell is fixed";
+  const pose = f.pose.charAt(0).toUpperCase() + f.pose.slice(1);
+  return `${pose} cannot be reached: ${f.why}. To reach it, ${tips.join(", or ")}${where}. The red points on the path are out of reach, the orange ones near the wrist singularity, the yellow ones near a joint limit.`;
 }

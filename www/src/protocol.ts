@@ -13,6 +13,7 @@ import type {
   ProgramRequest,
   ProgramSummary,
   ProgramView,
+  ReachView,
 } from "../pkg/mft";
 
 /** The part as the page keeps it: everything but the drawn buffers (the view has them). */
@@ -45,6 +46,7 @@ export type Request =
   | { id: number; op: "pathPointsCsv" }
   | { id: number; op: "program"; request: ProgramRequest }
   | { id: number; op: "programSummary"; request: ProgramRequest }
+  | { id: number; op: "reach"; request: ProgramRequest }
   | { id: number; op: "pick"; origin: Vec3; direction: Vec3 };
 
 /** What each request answers (its reply's `value`). */
@@ -58,6 +60,7 @@ export interface Answers {
   pathPointsCsv: string;
   program: ProgramView;
   programSummary: ProgramSummary;
+  reach: ReachView;
   pick: PickHit | undefined;
 }
 
@@ -135,6 +138,8 @@ export type ViewRequest =
   | { op: "setPath"; path: PathView | null; show: ShowFlags }
   /** The path given last, drawn again with these glyphs, or hidden (null). */
   | { op: "showPath"; show: ShowFlags | null }
+  /** Colours the points of the path given last by their reach codes (`ReachView.points`: 1 near the wrist singularity, 2 near a joint limit, 3 unreachable; 0 is not marked), or clears them (null). */
+  | { op: "setReach"; points: Uint32Array | null }
   | { op: "screenOf"; id: number; p: Vec3 }
   | { op: "pixels"; id: number; points: { x: number; y: number }[] }
   | { op: "info"; id: number }

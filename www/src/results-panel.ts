@@ -3,7 +3,7 @@
 // Export buttons.
 import { baseName, download } from "./exports";
 import type { MeshSummary, PathSummary } from "./protocol";
-import type { ProgramSummary, ProgramView } from "../pkg/mft";
+import type { ProgramSummary, ProgramView, ReachView } from "../pkg/mft";
 import { esc, fmt, html, Panel } from "./template";
 
 const EXPORTS = [".export-krl", ".export-json", ".export-csv"];
@@ -21,10 +21,25 @@ export interface ResultsHost {
   exportKrl(): Promise<ProgramView>;
 }
 
+/** The reach counts over the poses: "17,113 ok · 12 near singularity (orange) · ...". */
+function reachText(r: ReachView): string {
+  const s = r.summary;
+  const parts = [`${s.ok.toLocaleString("en-GB")} ok`];
+  if (s.near_singularity)
+    parts.push(`${s.near_singularity.toLocaleString("en-GB")} near the wrist singularity (orange)`);
+  if (s.near_limit) parts.push(`${s.near_limit.toLocaleString("en-GB")} near a joint limit (yellow)`);
+  if (s.unreachable) parts.push(`${s.unreachable.toLocaleString("en-GB")} unreachable (red)`);
+  const least =
+    s.least_margin !== undefined && s.least_margin !== null ? `; least margin ${fmt(s.least_margin, 1)}°` : "";
+  return esc(parts.join(" · ") + least);
+}
+
 export class ResultsPanel extends Panel<ResultsHost> {
   /** The current plan's robot program (cycle time, poses, warnings), or why there is none. */
   robot: ProgramSummary | null = null;
   robotError: string | null = null;
+  /** The reach of the plan's points in its robot program (also when it fails), or null. */
+  reach: ReachView | null = null;
 
   /** Listens to the Export buttons (after the markup is made). */
   bind(): void {
@@ -97,7 +112,8 @@ export class ResultsPanel extends Panel<ResultsHost> {
       dl.innerHTML = html`<dt>Kind</dt><dd>${path.kind}</dd><dt>Passes</dt><dd>${s.passes}</dd><dt>Segments</dt><dd>${s.segments}</dd>
         <dt>Points</dt><dd>${s.points.toLocaleString("en-GB")}</dd><dt>Length</dt><dd>${fmt(s.length / 1000, 3)} m</dd>
         <dt>Cycle time</dt><dd>${this.robot ? fmt(this.robot.cycleTime, 1) + " s" : s.cycleTime !== undefined ? fmt(s.cycleTime, 1) + " s" : this.robotError ? "— (no robot program)" : "…"}</dd>
-        ${this.robot ? `<dt>Robot poses · S</dt><dd>${this.robot.poses.toLocaleString("en-GB")} · 'B${this.robot.status.toString(2).padStart(3, "0")}'</dd>` : ""}`;
+        ${this.robot ? `<dt>Robot poses · S</dt><dd>${this.robot.poses.toLocaleString("en-GB")} · 'B${this.robot.status.toString(2).padStart(3, "0")}'</dd>` : ""}
+        ${this.reach ? `<dt>Reach</dt><dd class="reach">${reachText(this.reach)}</dd>` : ""}`;
     }
     const items: { text: string; kind: "warning" | "repair" }[] = [];
     for (const w of mesh?.warnings ?? []) items.push({ text: w, kind: "warning" });

@@ -38,6 +38,12 @@ export class Scene {
   private controls: OrbitControls;
   private part = new THREE.Group();
   private pathGroup = new THREE.Group();
+  /** The marks of the path's points that are marginal or out of reach (over the passes). */
+  private reachGroup = new THREE.Group();
+  /** The points of the path drawn last (the reach marks are placed on them). */
+  private pathPoints: Float32Array | null = null;
+  /** How many points each reach mark colours: near the singularity, near a limit, unreachable. */
+  reachMarks = [0, 0, 0];
   private marks = new THREE.Group();
   private edges: { id: number; points: Float32Array; line: THREE.Line }[] = [];
   private labelAt: THREE.Vector3[] = [];
@@ -65,7 +71,7 @@ export class Scene {
     const sun = new THREE.DirectionalLight(0xffffff, 1.6);
     sun.position.set(0.3, 0.4, 1);
     this.camera.add(sun);
-    this.world.add(this.camera, this.part, this.pathGroup, this.marks);
+    this.world.add(this.camera, this.part, this.pathGroup, this.reachGroup, this.marks);
     this.listenForClicks(surface);
     this.resize(size);
   }
@@ -133,6 +139,7 @@ export class Scene {
   setMesh(m: MeshShape): void {
     this.clear(this.part);
     this.clear(this.pathGroup);
+    this.clear(this.reachGroup);
     this.clear(this.marks);
     this.labelAt = [];
     this.edges = [];
@@ -225,7 +232,9 @@ export class Scene {
 
   setPath(path: PathView | null, show: ShowFlags): void {
     this.clear(this.pathGroup);
+    this.reachGroup.visible = path !== null;
     if (!path) return this.request();
+    this.pathPoints = path.points;
     const n = path.passes.length;
     const { points: P, normals: N, tangents: T, binormals: V } = path;
     const pos: number[] = [];
@@ -289,6 +298,35 @@ export class Scene {
       g.setAttribute("position", new THREE.Float32BufferAttribute(frames, 3));
       g.setAttribute("color", new THREE.Float32BufferAttribute(frameCol, 3));
       this.pathGroup.add(new THREE.LineSegments(g, new THREE.LineBasicMaterial({ vertexColors: true })));
+    }
+    this.request();
+  }
+
+  /** Marks the path's points by their reach codes (`ReachView.points`): orange near the wrist
+   *  singularity, yellow near a joint limit, red unreachable; null clears the marks. */
+  setReach(codes: Uint32Array | null): void {
+    this.clear(this.reachGroup);
+    this.reachMarks = [0, 0, 0];
+    const P = this.pathPoints;
+    if (codes && P && codes.length * 3 === P.length) {
+      const pos: number[] = [];
+      const col: number[] = [];
+      codes.forEach((code, k) => {
+        const c = REACH_COLOURS[code];
+        if (!c) return;
+        this.reachMarks[code - 1]!++;
+        pos.push(P[3 * k]!, P[3 * k + 1]!, P[3 * k + 2]!);
+        col.push(c.r, c.g, c.b);
+      });
+      if (pos.length) {
+        const g = new THREE.BufferGeometry();
+        g.setAttribute("position", new THREE.Float32BufferAttribute(pos, 3));
+        g.setAttribute("color", new THREE.Float32BufferAttribute(col, 3));
+        const m = new THREE.PointsMaterial({ size: 7, sizeAttenuation: false, vertexColors: true, depthTest: false });
+        const dots = new THREE.Points(g, m);
+        dots.renderOrder = 4;
+        this.reachGroup.add(dots);
+      }
     }
     this.request();
   }
@@ -377,6 +415,14 @@ export class Scene {
     this.renderer.dispose();
   }
 }
+
+/** The colours of the reach codes 1 (near the singularity), 2 (near a limit), 3 (unreachable); 0 is not marked. */
+const REACH_COLOURS: (THREE.Color | undefined)[] = [
+  undefined,
+  new THREE.Color(0xff8c00),
+  new THREE.Color(0xffd000),
+  new THREE.Color(0xe00000),
+];
 
 /** Distance from (px, py) to the segment from (ax, ay) to (bx, by). */
 function segmentDistance(px: number, py: number, ax: number, ay: number, bx: number, by: number): number {

@@ -37,6 +37,9 @@ export class Panel<Host> {
   }
 }
 
+const SPIN_HELP =
+  "The tool's rotation about its own axis (a probe or nozzle is symmetric about it): Free chooses it to keep the wrist clear of its singularity and the joints of their limits and rated speeds, with the least turning; Follow keeps the tool x along the travel; Fixed holds it at the Fixed spin angle.";
+
 const NORMALS_HELP =
   "The tool axis at each point: the facet's vertex normals interpolated (continuous along a pass), or the facet's own normal, which jumps at every facet edge.";
 
@@ -51,6 +54,9 @@ export function template(): string {
     .map(row)
     .join("");
   const motion = FIELDS.filter((f) => f.group === "motion")
+    .map(row)
+    .join("");
+  const robot = FIELDS.filter((f) => f.group === "robot")
     .map(row)
     .join("");
   return html`<style>${CSS}</style>
@@ -97,6 +103,10 @@ export function template(): string {
         <option value="facet">Facet normals (paper)</option></select></div>
       <h2 style="margin-top:10px">Motion and robot</h2>
       ${motion}
+      <div class="row"><label for="spin" title="${esc(SPIN_HELP)}">Spin</label>
+        <select id="spin" title="${esc(SPIN_HELP)}"><option value="free">Free (keeps the wrist clear)</option>
+        <option value="follow">Follow the travel</option><option value="fixed">Fixed</option></select></div>
+      ${robot}
       <ul class="errors" aria-live="polite"></ul>
       <div class="actions"><button class="primary plan">Plan</button><button class="cancel" disabled>Cancel</button></div>
       <progress hidden max="1"></progress><div class="stage" aria-live="polite"></div>

@@ -91,7 +91,10 @@ export class ViewServer {
         return v.mark(req.p, req.name, req.colour);
       case "setPath":
         this.path = req.path;
+        v.setReach(null);
         return v.setPath(req.path, req.show);
+      case "setReach":
+        return v.setReach(req.points);
       case "showPath":
         return v.setPath(req.show && this.path, req.show ?? { normals: false, frames: false });
       case "screenOf":
@@ -119,12 +122,13 @@ export class ViewServer {
     this.scene = new Scene(req.canvas, surface, out, req);
   }
 
-  private info(v: Scene): { renderer: string; thread: "worker" | "page" } {
+  private info(v: Scene): { renderer: string; thread: "worker" | "page"; reachMarks: number[] } {
     const gl = v.renderer.getContext();
     const ext = gl.getExtension("WEBGL_debug_renderer_info");
     return {
       renderer: String(ext ? gl.getParameter(ext.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER)),
       thread: this.surface ? "worker" : "page",
+      reachMarks: v.reachMarks,
     };
   }
 }

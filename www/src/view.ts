@@ -267,6 +267,11 @@ export class View {
     this.send({ op: "setPath", path, show }, buffers(path));
   }
 
+  /** Marks the points of the path given last by their reach (`ReachView.points`), or clears the marks (null). */
+  setReach(points: Uint32Array | null): void {
+    this.send({ op: "setReach", points: points && points.slice() });
+  }
+
   /** Draws the path given last again with these glyphs, or hides it (null). */
   showPath(show: ShowFlags | null): void {
     this.send({ op: "showPath", show });
@@ -283,8 +288,8 @@ export class View {
     return this.ask((id) => ({ op: "pixels", id, points }));
   }
 
-  /** The GL renderer string and where the scene draws. */
-  info(): Promise<{ renderer: string; thread: Thread }> {
+  /** The renderer, the thread it draws on, and how many path points each reach mark colours (near the singularity, near a limit, unreachable). */
+  info(): Promise<{ renderer: string; thread: Thread; reachMarks: number[] }> {
     return this.ask((id) => ({ op: "info", id }));
   }
 

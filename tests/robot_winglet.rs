@@ -4,8 +4,9 @@
 //! 100 and 300 mm/s, are solved with the free spin (the default) in one
 //! configuration with no unreachable pose, no joint jump, A5 clear of the
 //! singularity margin and every joint within its rated speed, their links
-//! tested against the winglet mesh. Curves at 50 mm from each edge and the
-//! spirals around the holes: `examples/winglet_reach.rs` (BENCHMARKS.md).
+//! tested against the winglet mesh; the same for the curves at 50 mm from
+//! each edge and the spirals (pitch 29.4 mm) around each hole. Figures:
+//! `examples/winglet_reach.rs` (BENCHMARKS.md, "Reach on the winglet").
 
 mod common;
 
@@ -14,7 +15,7 @@ use mft::geom::frames::Spin;
 use mft::mesh::Part;
 use mft::motion::MotionParams;
 use mft::path::Path;
-use mft::plan::{raster, RasterParams};
+use mft::plan::{plan, raster, PlanRequest, RasterParams};
 use mft::robot::cell::Cell;
 use mft::robot::config::ConfigParams;
 use mft::robot::reach::ReachStatus;
@@ -61,6 +62,29 @@ fn the_winglet_rasters_from_all_four_edges_are_reached_at_100_and_300_mm_per_s()
         }
         for speed in [100.0, 300.0] {
             let what = format!("edge #{edge} at {speed} mm/s");
+            let motion = MotionParams { speed, ..MotionParams::default() };
+            let p = program(&part, &path, &motion, Spin::Free).unwrap_or_else(|e| panic!("{what}: {e}"));
+            assert_reached(&what, &path, &p);
+        }
+    }
+}
+
+#[test]
+fn the_winglet_curves_and_spirals_are_reached_at_100_and_300_mm_per_s() {
+    let part = load("winglet_holes.stl");
+    let mut plans: Vec<(String, PlanRequest)> = Vec::new();
+    for edge in 1..=4 {
+        let request = serde_json::json!({"kind": "curve", "edge": edge, "distance": 50});
+        plans.push((format!("curve at 50 mm from edge #{edge}"), serde_json::from_value(request).unwrap()));
+    }
+    for hole in 1..=3 {
+        let request = serde_json::json!({"kind": "spiral", "centre": {"hole": hole}, "pitch": 29.4});
+        plans.push((format!("spiral around hole {hole}"), serde_json::from_value(request).unwrap()));
+    }
+    for (name, request) in plans {
+        let path = plan(&part, &request, &mut |_, _| {}).unwrap_or_else(|e| panic!("{name}: {e}"));
+        for speed in [100.0, 300.0] {
+            let what = format!("{name} at {speed} mm/s");
             let motion = MotionParams { speed, ..MotionParams::default() };
             let p = program(&part, &path, &motion, Spin::Free).unwrap_or_else(|e| panic!("{what}: {e}"));
             assert_reached(&what, &path, &p);

@@ -137,7 +137,12 @@ fn free_angles(
             let tcp = DAffine3 { matrix3: tcps[i].matrix3 * *turn, translation: tcps[i].translation };
             let solutions = robot.opw.inverse(&(tcp * tool_inv));
             for s in (0..8).filter(|&s| allowed(s)) {
-                let q = solutions[s];
+                // A1, A4 and A6 turn on from the track's previous pose (their
+                // limits pass ±180°), as the configuration choice takes them.
+                let q = solutions[s].map(|q| match prev[s][k] {
+                    Some(p) => wound(q, &p),
+                    None => q,
+                });
                 seg[s][k] += pose_cost(robot, q, prev[s][k], dt, config);
                 prev[s][k] = q;
             }
@@ -156,6 +161,7 @@ fn free_angles(
         } else if clock >= station_time || last {
             let mut step = [[0i8; STATES]; 8];
             let mut next = [[f64::INFINITY; STATES]; 8];
+            let mut wound_prev = prev;
             for s in (0..8).filter(|&s| allowed(s)) {
                 for b in 0..STATES {
                     for d in [0i8, -1, 1] {
@@ -166,8 +172,14 @@ fn free_angles(
                             step[s][b] = d;
                         }
                     }
+                    // The track of b goes on with the turns of its best predecessor.
+                    let a = (b as isize - step[s][b] as isize).rem_euclid(STATES as isize) as usize;
+                    if let (Some(qb), Some(qa)) = (prev[s][b], prev[s][a]) {
+                        wound_prev[s][b] = Some(wound(qb, &qa));
+                    }
                 }
             }
+            prev = wound_prev;
             best = next;
             back.push(step);
             seg = [[0.0; STATES]; 8];
@@ -217,6 +229,14 @@ fn angle_of(k: usize) -> f64 {
 
 fn angle_of_unwrapped(k: isize) -> f64 {
     (k as f64 * STEP_DEG).to_radians()
+}
+
+/// `q` with A1, A4 and A6 taken by whole turns nearest `prev`.
+fn wound(mut q: Joints, prev: &Joints) -> Joints {
+    for a in [0, 3, 5] {
+        q[a] = prev[a] + wrap180(q[a] - prev[a]);
+    }
+    q
 }
 
 /// The cost of a pose solved as `q` (none: S does not reach it), after

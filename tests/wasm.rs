@@ -227,7 +227,7 @@ fn the_program_of_a_plate_raster_is_a_timed_kuka_program() {
     let (mut p, _) = loaded(PLATE, "plate_holes.stl");
     let msg = message(p.program(None).unwrap_err());
     assert!(msg.starts_with("no plan yet"), "{msg}");
-    p.plan(request(r#"{"kind":"raster","edge":1,"step":100}"#), None).unwrap();
+    let planned = p.plan(request(r#"{"kind":"raster","edge":1,"step":100}"#), None).unwrap().js_value();
     let req = r#"{"krl":{"name":"PLATE"},"motion":{"speed":200}}"#;
     let k = p.program(Some(request(req))).unwrap().js_value();
     let files: Array = get(&k, "files").dyn_into().unwrap();
@@ -252,6 +252,22 @@ fn the_program_of_a_plate_raster_is_a_timed_kuka_program() {
     // A bad option names itself.
     let msg = message(p.program(Some(request(r#"{"motion":{"sped":1}}"#))).unwrap_err());
     assert!(msg.starts_with("robot program request:") && msg.contains("sped"), "{msg}");
+    // The reach of every path point: in the summary, and from `reach`, also
+    // when a pose cannot be reached (a margin of 89° no pose clears).
+    let points = get(&get(&alone, "reach"), "points").dyn_into::<Uint32Array>().unwrap();
+    let stats = get(&planned, "stats");
+    assert_eq!(Some(points.length() as f64), get(&stats, "points").as_f64());
+    let r = p.reach(Some(request(req))).unwrap().js_value();
+    assert!(get(&r, "failure").is_undefined());
+    assert_eq!(get(&get(&r, "summary"), "unreachable").as_f64(), Some(0.0));
+    let far = r#"{"config":{"singularity_margin":89,"spin":{"fixed":0}}}"#;
+    assert!(message(p.program_summary(Some(request(far))).unwrap_err()).contains("cannot be reached"));
+    let r = p.reach(Some(request(far))).unwrap().js_value();
+    assert!(get(&get(&r, "failure"), "remedy").is_string());
+    let codes = get(&r, "points").dyn_into::<Uint32Array>().unwrap().to_vec();
+    assert!(codes.contains(&3), "unreachable points are marked");
+    let msg = message(p.reach(Some(request(r#"{"motion":{"sped":1}}"#))).unwrap_err());
+    assert!(msg.contains("sped"), "{msg}");
 }
 
 #[wasm_bindgen_test]

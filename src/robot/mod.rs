@@ -1,7 +1,8 @@
 //! The robot side (§4): OPW kinematics of the paper's KUKA KR16 L6-2,
 //! one configuration for the whole task, the cell placing part and tool,
-//! [`plan_program`], which turns a path into robot poses and joints, and
-//! [`program`], which makes the whole robot program of a
+//! the tool's spin about its axis ([`spin`]), the reach of every pose
+//! ([`reach`]), [`plan_program`], which turns a path into robot poses and
+//! joints, and [`program`], which makes the whole robot program of a
 //! [`ProgramRequest`].
 
 pub mod cell;

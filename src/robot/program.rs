@@ -222,6 +222,10 @@ mod tests {
         assert!(e.contains("singularity_margin"), "{e}");
         let e = bad(&|r| r.config.status = Some(8)).to_string();
         assert!(e.contains("status 8"), "{e}");
+        let e = bad(&|r| r.config.spin = crate::geom::frames::Spin::Fixed(f64::NAN)).to_string();
+        assert_eq!(e, "spin fixed:NaN is not a finite angle");
+        let e = serde_json::from_str::<ProgramRequest>(r#"{"config": {"spin": "sideways"}}"#).unwrap_err().to_string();
+        assert!(e.contains("sideways") && e.contains("free"), "{e}");
         let e = bad(&|r| r.krl.name = "bad name".into()).to_string();
         assert!(e.contains("bad name"), "{e}");
         let e = bad(&|r| r.krl.max_lines = 0).to_string();

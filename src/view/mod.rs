@@ -14,5 +14,5 @@ mod robot;
 pub use buffer::{F32Buffer, F64Buffer, U32Buffer};
 pub use part::{DisplayView, EdgeView, LoopView, PartView, PickHit, DISPLAY_TRIANGLES};
 pub use path::{PassView, PathStats, PathView, SegmentView};
-pub use program::{ProgramSummary, ProgramView};
+pub use program::{ProgramSummary, ProgramView, ReachFailure, ReachView};
 pub use robot::{RobotView, Solid};

@@ -339,6 +339,11 @@ test(
     const far = await setCell({ ...cell, part: [cell.part[0] + 3000, ...cell.part.slice(1)] });
     assert.equal(far.reachable, false);
     assert.match(far.message, /cannot be reached.*beyond the arm's reach/);
+    assert.match(far.message, /move the part closer to the robot \(Cell: Part X, Y, Z\)/, "names the Cell panel");
+    assert.doesNotMatch(far.message, /--/, "no CLI flag in the page's message");
+    const farMarks = await page.evaluate(() => document.querySelector("mft-planner").viewer.info());
+    assert.ok(farMarks.reachMarks[2] > 0, `unreachable points marked red: ${JSON.stringify(farMarks.reachMarks)}`);
+    assert.equal(far.counts.unreachable > 0, true, JSON.stringify(far.counts));
     assert.equal(
       await page.evaluate(() => document.querySelector("mft-planner").shadowRoot.querySelector(".timeline").hidden),
       true,
@@ -351,6 +356,9 @@ test(
     const moved = { ...cell, part: [cell.part[0], cell.part[1], cell.part[2] + 10, ...cell.part.slice(3)] };
     const near = await setCell(moved);
     assert.equal(near.reachable, true, JSON.stringify(near));
+    const nearMarks = await page.evaluate(() => document.querySelector("mft-planner").viewer.info());
+    assert.equal(nearMarks.reachMarks[2], 0, "moved back, no red mark is left");
+    assert.equal(near.counts.unreachable, 0);
     const exported = await page.evaluate(() => document.querySelector("mft-planner").cell);
     assert.deepEqual(exported.part, moved.part);
     await writeFile(join(dir, "cell.json"), JSON.stringify(exported));

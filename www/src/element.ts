@@ -2,9 +2,19 @@
 // The page is one full-window element; host pages embed the same element
 // (library bundle) and drive it through its methods and events.
 import { KernelClient, Cancelled } from "./kernel-client";
-import { planRequest, programRequest, type UiParams } from "./params";
+import { planRequest, programRequest, reachMessage, type UiParams } from "./params";
 import type { Hit, MeshSummary, PathSummary } from "./protocol";
-import type { Cell, LoadOptions, PathView, PlanRequest, ProgramRequest, ProgramView, Toolpath } from "../pkg/mft";
+import type {
+  Cell,
+  LoadOptions,
+  PathView,
+  PlanRequest,
+  ProgramRequest,
+  ProgramView,
+  ReachSummary as ReachCounts,
+  ReachView,
+  Toolpath,
+} from "../pkg/mft";
 import { SessionStore } from "./session";
 import { baseName } from "./exports";
 import { View } from "./view";
@@ -19,9 +29,13 @@ export type { PlanFields };
 
 /** The `mft-reach` event's detail, sent after each plan, motion or cell
  *  change: whether the robot reaches the whole program in the cell, with
- *  the program's configuration S and pose count, or the library's message. */
+ *  the program's configuration S and pose count, or the message the page
+ *  shows (worded with the page's fields when a pose is out of reach); with
+ *  the count of poses by reach status (`counts`, null when there is no
+ *  program for another reason). */
 export type ReachSummary =
-  { reachable: true; status: number; poses: number; cycleTime: number } | { reachable: false; message: string };
+  | { reachable: true; status: number; poses: number; cycleTime: number; counts: ReachCounts }
+  | { reachable: false; message: string; counts: ReachCounts | null };
 
 /** What `robotAt(t)` resolves to: A1..A6 (deg) and the TCP X, Y, Z (mm), A, B, C (deg) in the robot base frame. */
 export interface RobotAt {
@@ -328,6 +342,11 @@ export class MftPlanner extends HTMLElement {
     this.cell = { ...c, [key]: values };
   }
 
+  /** The reach of the current path's points in its robot program (null before there is one, or when the program fails for another reason). */
+  get reach(): ReachView | null {
+    return this.results.reach;
+  }
+
   /** What the page shows of the current path: its kind and figures (null before a plan). */
   get pathSummary(): PathSummary | null {
     return this.path?.summary ?? null;
@@ -494,6 +513,7 @@ export class MftPlanner extends HTMLElement {
     this.viewer?.setRobot(null);
     this.results.robot = null;
     this.results.robotError = null;
+    this.results.reach = null;
     this.showResult();
     this.bridgePanel?.planChanged();
   }
@@ -535,21 +555,35 @@ export class MftPlanner extends HTMLElement {
     const path = this.path;
     this.results.robot = null;
     this.results.robotError = null;
+    this.results.reach = null;
     if (!path) return;
     let reach: ReachSummary;
+    let reachView: ReachView | null = null;
     try {
       const { robot, ...summary } = await this.client!.programSummary(this.programRequest());
       if (this.path !== path) return;
       this.results.robot = summary;
       this.viewer!.setRobot(robot);
-      reach = { reachable: true, status: summary.status, poses: summary.poses, cycleTime: summary.cycleTime };
+      reachView = summary.reach;
+      reach = {
+        reachable: true,
+        status: summary.status,
+        poses: summary.poses,
+        cycleTime: summary.cycleTime,
+        counts: summary.reach.summary,
+      };
     } catch (e) {
-      if (this.path !== path) return;
       const message = e instanceof Error ? e.message : String(e);
-      this.results.robotError = message;
+      // A pose out of reach: where, in the page's words, and every point's reach to colour.
+      reachView = await this.client!.reach(this.programRequest()).catch(() => null);
+      if (this.path !== path) return;
+      const worded = reachView?.failure ? reachMessage(reachView.failure, this.params) : message;
+      this.results.robotError = worded;
       this.viewer!.setRobot(null);
-      reach = { reachable: false, message };
+      reach = { reachable: false, message: worded, counts: reachView?.summary ?? null };
     }
+    this.results.reach = reachView;
+    this.viewer?.setReach(reachView?.points ?? null);
     this.showResult();
     this.emit("mft-reach", reach);
   }

@@ -215,3 +215,33 @@ fn raster_passes_carry_their_kind_and_no_fill_leaves_fills_out() {
     assert_eq!(without.iter().filter(|k| *k == "regular").count(), all.iter().filter(|k| *k == "regular").count());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A 1 x 0.5 plate in metres, as a scanner writes it: `--units auto` (the
+/// default) reads it in metres and says so in one line; an explicit unit wins.
+#[test]
+fn a_part_under_ten_units_across_is_read_in_metres_and_said_so() {
+    let dir = std::env::temp_dir().join(format!("mft-cli-units-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let plate = dir.join("plate_m.obj");
+    std::fs::write(&plate, "v 0 0 0\nv 1 0 0\nv 1 0.5 0\nv 0 0.5 0\nf 1 2 3\nf 1 3 4\n").unwrap();
+    let plate = plate.to_str().unwrap();
+    let out = mft(&["info", plate]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(text.contains("area 0.5000 m²") && text.contains("1000.0 x 500.0 x 0.0 mm"), "{text}");
+    let said: Vec<&str> = text.lines().filter(|l| l.contains("read in metres")).collect();
+    assert_eq!(said.len(), 1, "one line says metres were chosen: {text}");
+    assert!(said[0].contains("--units mm"), "{text}");
+    assert!(!text.contains("probably in metres"), "no warning once metres are chosen: {text}");
+    let j: serde_json::Value = serde_json::from_slice(&mft(&["info", plate, "--json"]).stdout).unwrap();
+    assert_eq!((j["units"].as_str(), j["area_mm2"].as_f64()), (Some("m"), Some(5e5)));
+    let mm = mft(&["info", plate, "--units", "mm"]);
+    let text = String::from_utf8_lossy(&mm.stdout);
+    assert!(text.contains("read in millimetres") && text.contains("probably in metres"), "{text}");
+    assert!(text.contains("1.0 x 0.5 x 0.0 mm"), "explicit --units mm wins: {text}");
+    let raster = mft(&["raster", plate, "--edge", "1", "--step", "100", "-o", dir.join("p.json").to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&raster.stderr);
+    assert!(raster.status.success(), "{err}");
+    assert!(err.lines().any(|l| l.starts_with("plate_m.obj: read in metres")), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

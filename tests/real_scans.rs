@@ -173,8 +173,31 @@ fn multi_component_scans_report_their_components_and_non_manifold_edges() {
 #[test]
 #[ignore = "needs ../shared/meshes/real; scripts/test.sh runs it when the folder is there"]
 fn a_mesh_in_metres_loaded_as_millimetres_gets_a_warning() {
-    let part = load_file(&scan_path("snp_wok.ply"), &LoadOptions::default()).unwrap();
+    let mm = LoadOptions { units: mft::mesh::Units::Mm, ..LoadOptions::default() };
+    let part = load_file(&scan_path("snp_wok.ply"), &mm).unwrap();
     assert!(part.warnings.iter().any(|w| w.contains("probably in metres")), "{:?}", part.warnings);
+    assert_eq!((part.units, &part.units_notice), (mft::mesh::Units::Mm, &None));
+}
+
+/// With no unit given, a scan under 10 units across is read in metres, and
+/// one line says so; an explicit unit wins.
+#[test]
+#[ignore = "needs ../shared/meshes/real; scripts/test.sh runs it when the folder is there"]
+fn a_scan_in_metres_is_read_in_metres_by_default() {
+    let part = load_file(&scan_path("raw_mesh.ply"), &LoadOptions::default()).unwrap();
+    assert_eq!(part.units, mft::mesh::Units::M);
+    let area_m2 = part.mesh.area() / 1e6;
+    assert!((area_m2 - 0.50).abs() < 0.005, "area {area_m2} m²");
+    let notice = part.units_notice.as_deref().unwrap_or_default();
+    assert!(notice.starts_with("read in metres") && notice.contains("--units mm"), "{notice:?}");
+    assert!(!part.warnings.iter().any(|w| w.contains("probably in metres")), "{:?}", part.warnings);
+    let metres =
+        load_file(&scan_path("raw_mesh.ply"), &LoadOptions { units: mft::mesh::Units::M, ..LoadOptions::default() })
+            .unwrap();
+    assert_eq!((metres.mesh.area(), metres.boundary.edges.len()), (part.mesh.area(), part.boundary.edges.len()));
+    assert_eq!(metres.units_notice, None, "an explicit unit is not announced");
+    let mm = LoadOptions { units: mft::mesh::Units::Mm, ..LoadOptions::default() };
+    assert!(load_file(&scan_path("raw_mesh.ply"), &mm).unwrap().mesh.area() < 1.0, "explicit --units mm wins");
 }
 
 // ---------------------------------------------------------------- planning (from tests/plan_shared.rs)

@@ -22,31 +22,70 @@ use std::collections::HashSet;
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify))]
 #[serde(rename_all = "lowercase")]
 pub enum Units {
+    /// Metres when the file's bounding box is under [`AUTO_METRES_BELOW`]
+    /// units across (no part that small is machined in millimetres),
+    /// millimetres otherwise.
     #[default]
+    Auto,
     Mm,
     M,
     In,
 }
 
+/// A file whose bounding box is under this many units across is read in
+/// metres by [`Units::Auto`].
+pub const AUTO_METRES_BELOW: f64 = 10.0;
+
 impl Units {
-    /// Millimetres per unit.
+    /// Millimetres per unit; [`Units::Auto`] counts as millimetres until
+    /// [`Units::choose`] has chosen.
     pub fn to_mm(self) -> f64 {
         match self {
-            Units::Mm => 1.0,
+            Units::Auto | Units::Mm => 1.0,
             Units::M => 1000.0,
             Units::In => 25.4,
         }
     }
+
+    /// The unit to read a file in whose bounding box is `across` units
+    /// across at its widest: `self`, or for [`Units::Auto`] metres under
+    /// [`AUTO_METRES_BELOW`] and millimetres otherwise.
+    ///
+    /// ```
+    /// use mft::mesh::Units;
+    /// assert_eq!(Units::Auto.choose(1.6), Units::M);
+    /// assert_eq!(Units::Auto.choose(1000.0), Units::Mm);
+    /// assert_eq!(Units::Mm.choose(1.6), Units::Mm);
+    /// ```
+    pub fn choose(self, across: f64) -> Units {
+        match self {
+            Units::Auto if across < AUTO_METRES_BELOW => Units::M,
+            Units::Auto => Units::Mm,
+            given => given,
+        }
+    }
+
+    /// The name the CLI and the path file use: "mm", "m", "in" or "auto".
+    pub fn name(self) -> &'static str {
+        match self {
+            Units::Auto => "auto",
+            Units::Mm => "mm",
+            Units::M => "m",
+            Units::In => "in",
+        }
+    }
 }
 
-/// How to read and repair a mesh. The defaults suit a scan in millimetres.
+/// How to read and repair a mesh. The defaults suit a scan in millimetres,
+/// or in metres when it is under [`AUTO_METRES_BELOW`] units across.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify))]
 #[serde(default)]
 pub struct LoadOptions {
-    /// The unit the file's coordinates are in.
+    /// The unit the file's coordinates are in ([`Units::Auto`]: chosen by
+    /// the part's size).
     pub units: Units,
-    /// Vertices closer than this (mm) are welded.
+    /// Vertices closer than this (mm, after the unit is chosen) are welded.
     pub weld_tolerance: f64,
     /// Which component to keep, 1 = the largest by area; None keeps the largest.
     pub component: Option<usize>,
@@ -62,7 +101,7 @@ impl Default for LoadOptions {
     fn default() -> Self {
         let c = CornerOptions::default();
         LoadOptions {
-            units: Units::Mm,
+            units: Units::Auto,
             weld_tolerance: 1e-3,
             component: None,
             tool_side: ToolSide::MeanNormal,
@@ -108,15 +147,26 @@ pub fn from_raw(raw: &RawMesh, name: &str, options: &LoadOptions) -> Result<Part
     let mut repairs = Vec::new();
     let mut warnings = Vec::new();
     let facets = raw.triangles.len();
-    let scale = options.units.to_mm();
     let (lo, hi) = bounding_box(raw.positions.iter().copied());
+    let across = (hi - lo).max_element();
+    let units = options.units.choose(across);
+    let units_notice = (options.units == Units::Auto && units != Units::Mm).then(|| {
+        format!(
+            "read in metres: the part is only {across:.3} units across (under {AUTO_METRES_BELOW}); --units mm reads it in millimetres"
+        )
+    });
+    let scale = units.to_mm();
     if (lo * scale).abs().max_element().max((hi * scale).abs().max_element()) > MAX_COORDINATE_MM {
         return Err(MeshError::Malformed {
             file: name.into(),
             reason: format!("coordinates reach from {lo} to {hi}: beyond ±1e12 mm, not a part"),
         });
     }
-    units_warning(hi - lo, options, &mut warnings);
+    if options.units == Units::Mm && across < AUTO_METRES_BELOW {
+        warnings.push(format!(
+            "the bounding box is only {across:.3} units across: the file is probably in metres (use --units m)"
+        ));
+    }
     let welded = weld(&raw.positions, scale, options.weld_tolerance);
     if welded.positions.len() < raw.positions.len() {
         repairs.push(format!(
@@ -201,7 +251,17 @@ pub fn from_raw(raw: &RawMesh, name: &str, options: &LoadOptions) -> Result<Part
     let normals = kept.iter().map(|t| face_normal(&positions, t)).collect();
     let mesh = Mesh { positions, triangles: kept, normals, opposite, fitted: Default::default() };
     let boundary = find_boundary(&mesh, options);
-    Ok(Part { name: name.into(), mesh, boundary, components, non_manifold_edges, repairs, warnings })
+    Ok(Part {
+        name: name.into(),
+        mesh,
+        boundary,
+        components,
+        non_manifold_edges,
+        repairs,
+        warnings,
+        units,
+        units_notice,
+    })
 }
 
 fn validate(o: &LoadOptions) -> Result<(), MeshError> {
@@ -253,18 +313,6 @@ fn check_raw(raw: &RawMesh, name: &str) -> Result<(), MeshError> {
         }
     }
     Ok(())
-}
-
-fn units_warning(size: DVec3, options: &LoadOptions, warnings: &mut Vec<String>) {
-    if options.units != Units::Mm {
-        return;
-    }
-    let across = size.max_element();
-    if across < 10.0 {
-        warnings.push(format!(
-            "the bounding box is only {across:.3} units across: the file is probably in metres (use --units m)"
-        ));
-    }
 }
 
 fn triangle_area(positions: &[DVec3], t: &[u32; 3]) -> f64 {
@@ -535,5 +583,21 @@ mod tests {
         ];
         let err = load_bytes(bytes, "fuzz-input", &LoadOptions::default()).unwrap_err();
         assert!(err.to_string().contains("fuzz-input"), "{err}");
+    }
+
+    /// The weld tolerance (mm) applies after the unit is chosen: two
+    /// copies of a vertex 2e-6 units apart are 0.002 mm apart in metres
+    /// (kept apart at 0.001 mm) but 0.000002 mm apart in millimetres.
+    #[test]
+    fn the_weld_tolerance_applies_after_the_unit_is_chosen() {
+        let off = DVec3::new(0.0, 2e-6, 0.0);
+        let (a, b, c, d) = (DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::new(1.0, 1.0, 0.0));
+        let raw = RawMesh { positions: vec![a, b, c, b + off, d, c + off], triangles: vec![[0, 1, 2], [3, 4, 5]] };
+        let auto = from_raw(&raw, "m", &LoadOptions::default()).unwrap();
+        // Not welded: two triangles, two components.
+        assert_eq!((auto.units, auto.components.len()), (Units::M, 2));
+        assert!(auto.units_notice.as_deref().is_some_and(|n| n.starts_with("read in metres")));
+        let mm = from_raw(&raw, "mm", &LoadOptions { units: Units::Mm, ..LoadOptions::default() }).unwrap();
+        assert_eq!((mm.units, mm.components.len(), mm.units_notice), (Units::Mm, 1, None));
     }
 }

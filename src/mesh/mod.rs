@@ -18,7 +18,7 @@ pub mod smooth;
 mod split;
 mod weld;
 
-pub use load::{from_raw, load_bytes, load_file, Component, LoadOptions, Units};
+pub use load::{from_raw, load_bytes, load_file, Component, LoadOptions, Units, AUTO_METRES_BELOW};
 mod topology;
 
 pub use error::MeshError;
@@ -182,4 +182,8 @@ pub struct Part {
     pub repairs: Vec<String>,
     /// Things the user should know ("bounding box 1.6 units across: probably metres").
     pub warnings: Vec<String>,
+    /// The unit the file was read in (never [`Units::Auto`]).
+    pub units: Units,
+    /// When [`Units::Auto`] chose metres, the one line that says so.
+    pub units_notice: Option<String>,
 }

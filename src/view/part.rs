@@ -7,7 +7,7 @@ use serde::Serialize;
 use super::buffer::{F32Buffer, U32Buffer};
 use crate::mesh::boundary::LoopKind;
 use crate::mesh::query::{display_mesh, DisplayMesh, RayHit};
-use crate::mesh::{Mesh, Part};
+use crate::mesh::{Mesh, Part, Units};
 
 /// Largest triangle count drawn as it is by default; a bigger part is drawn
 /// from a simplified copy (picking and planning use the full mesh).
@@ -34,6 +34,10 @@ pub struct PartView {
     /// Repairs made, one sentence each.
     pub repairs: Vec<String>,
     pub warnings: Vec<String>,
+    /// The unit the file was read in ("mm", "m" or "in").
+    pub units: Units,
+    /// When the automatic unit chose metres, the one line that says so.
+    pub units_notice: Option<String>,
     /// What the view draws of the part.
     pub display: DisplayView,
 }
@@ -101,6 +105,8 @@ impl PartView {
                 .collect(),
             repairs: part.repairs.clone(),
             warnings: part.warnings.clone(),
+            units: part.units,
+            units_notice: part.units_notice.clone(),
             display: DisplayView {
                 positions: F32Buffer(positions),
                 normals: F32Buffer(normals),

@@ -195,6 +195,8 @@ pub fn part(name: &str, mesh: Mesh, boundary: Boundary) -> Part {
         non_manifold_edges: 0,
         repairs: vec![],
         warnings: vec![],
+        units: mft::mesh::Units::Mm,
+        units_notice: None,
     }
 }
 

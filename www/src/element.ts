@@ -519,6 +519,10 @@ export class MftPlanner extends HTMLElement {
     this.$<HTMLSelectElement>("#units").addEventListener("change", () => {
       if (this.blob) void this.openBlob(this.blob, this.name, true);
     });
+    this.$(".units-mm").addEventListener("click", () => {
+      this.$<HTMLSelectElement>("#units").value = "mm";
+      if (this.blob) void this.openBlob(this.blob, this.name, true);
+    });
     this.$(".plan").addEventListener("click", () => void this.runPlan());
     this.$(".cancel").addEventListener("click", () => this.cancel());
     this.$(".message .close").addEventListener("click", () => this.hideMessage());
@@ -543,6 +547,10 @@ export class MftPlanner extends HTMLElement {
   private showMesh(): void {
     const m = this.mesh!;
     this.$(".empty").hidden = true;
+    // Beside the part: the unit the automatic choice took, and one click back to millimetres.
+    const notice = this.$(".units-notice");
+    notice.hidden = !m.unitsNotice;
+    notice.querySelector(".text")!.textContent = m.unitsNotice ?? "";
     this.$(".file").textContent = `${m.name} · ${m.triangles.toLocaleString("en-GB")} triangles`;
     this.results.showPart(m);
     this.form.showEdges(m);

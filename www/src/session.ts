@@ -9,7 +9,7 @@ export interface Session {
   name: string;
   /** The mesh file as read (stored as a Blob: no copy on the page's thread). */
   blob: Blob;
-  /** File units the mesh was read in ("mm", "m", "in"). */
+  /** The File units choice the mesh was read with ("auto", "mm", "m", "in"). */
   units?: string;
   params: UiParams | null;
   /** The request of the plan shown (planned again on restore). */

@@ -77,6 +77,8 @@ ul.warnings li.repair button { border-color: var(--line); background: #f6f8fa; c
 .message[hidden] { display: none; }
 .message .close { position: absolute; right: 4px; top: 4px; min-height: 24px; padding: 0 6px; border: 0; }
 .hint { color: var(--muted); font-size: 12px; }
+.units-notice { margin-top: 6px; padding: 6px 8px; border: 1px solid #f0d9a8; background: #fffaf0; color: var(--warn); font-size: 12px; }
+.units-notice button { margin-top: 4px; }
 .robot .actions button { min-height: 28px; padding: 2px 9px; }
 .robot dd.pose { font: 11.5px ui-monospace, monospace; text-align: left; white-space: normal; }
 .robot .rb-tele { margin-top: 4px; }

@@ -78,7 +78,10 @@ export function template(): string {
   <aside class="panel">
     <section class="part-info"><h2>Part</h2><dl class="part-stats"></dl>
       <div class="row"><label for="units">File units</label><select id="units">
+        <option value="auto" title="Metres for a part under 10 units across, else millimetres">automatic</option>
         <option value="mm">millimetres</option><option value="m">metres</option><option value="in">inches</option></select></div>
+      <div class="units-notice" role="status" hidden><span class="text"></span>
+        <button class="units-mm" title="Read the file again in millimetres">Read in millimetres</button></div>
       <div class="hint" style="margin-top:6px">Edges (click one, or click it in the view):</div>
       <div class="edges" role="group" aria-label="Reference edge"></div>
     </section>

@@ -5,7 +5,7 @@ use crate::load_args::{parse_vector, LoadArgs};
 use clap::Args;
 use mft::mesh::boundary::{BoundaryLoop, LoopKind};
 use mft::mesh::edges::edge_near;
-use mft::mesh::{load_file, Part};
+use mft::mesh::{load_file, Part, Units};
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -61,6 +61,8 @@ pub fn info_json(part: &Part) -> serde_json::Value {
         "triangles": part.mesh.face_count(),
         "vertices": part.mesh.positions.len(),
         "area_mm2": round(part.mesh.area(), 3),
+        "units": part.units.name(),
+        "units_notice": part.units_notice,
         "bounding_box": { "min": point(lo), "max": point(hi) },
         "components": part.components.len(),
         "component_list": part.components,
@@ -76,6 +78,14 @@ pub fn info_json(part: &Part) -> serde_json::Value {
         "repairs": part.repairs,
         "warnings": part.warnings,
     })
+}
+
+fn unit_words(units: Units) -> &'static str {
+    match units {
+        Units::M => "metres",
+        Units::In => "inches",
+        Units::Mm | Units::Auto => "millimetres",
+    }
 }
 
 fn info_text(part: &Part) -> String {
@@ -95,6 +105,10 @@ fn info_text(part: &Part) -> String {
         lo.y,
         lo.z
     );
+    match &part.units_notice {
+        Some(n) => s += &format!("  {n}\n"),
+        None => s += &format!("  read in {}\n", unit_words(part.units)),
+    }
     s += &format!("  components: {}", part.components.len());
     if let Some(c) = part.components.iter().find(|c| c.kept) {
         s += &format!(" (kept #{}: {} triangles)", c.id, c.triangles);

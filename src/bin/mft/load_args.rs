@@ -8,8 +8,9 @@ use mft::mesh::{LoadOptions, ToolSide, Units};
 
 #[derive(Args, Debug, Clone)]
 pub struct LoadArgs {
-    /// Length unit of the file's coordinates.
-    #[arg(long, value_enum, default_value = "mm")]
+    /// Length unit of the file's coordinates; auto reads a part under 10
+    /// units across in metres and says so, any other in millimetres.
+    #[arg(long, value_enum, default_value = "auto")]
     pub units: UnitArg,
     /// Weld vertices closer than this, in mm.
     #[arg(long = "weld", value_name = "MM", default_value_t = LoadOptions::default().weld_tolerance, allow_negative_numbers = true)]
@@ -32,6 +33,7 @@ pub struct LoadArgs {
 
 #[derive(ValueEnum, Clone, Copy, Debug)]
 pub enum UnitArg {
+    Auto,
     Mm,
     M,
     In,
@@ -41,6 +43,7 @@ impl LoadArgs {
     pub fn options(&self) -> Result<LoadOptions, String> {
         Ok(LoadOptions {
             units: match self.units {
+                UnitArg::Auto => Units::Auto,
                 UnitArg::Mm => Units::Mm,
                 UnitArg::M => Units::M,
                 UnitArg::In => Units::In,

@@ -62,8 +62,13 @@ pub struct PlannerArgs {
 
 impl PlannerArgs {
     /// Loads and repairs the mesh file with the load options.
+    /// A unit chosen by `--units auto` is said on stderr.
     fn load(&self, mesh: &FsPath) -> Result<Part, String> {
-        load_file(mesh, &self.load.options()?).map_err(|e| e.to_string())
+        let part = load_file(mesh, &self.load.options()?).map_err(|e| e.to_string())?;
+        if let Some(n) = &part.units_notice {
+            eprintln!("{}: {n}", part.name);
+        }
+        Ok(part)
     }
 
     /// Writes the path file and, when `--krl DIR` asks for one, the robot

@@ -230,3 +230,46 @@ fn real_scans_plan_on_the_mesh_or_name_the_parameter() {
         );
     }
 }
+
+/// The scans a raster from edge #1 does not yet cover to 99 %, with the
+/// share each reaches (README, Limits): a pass that meets the outer
+/// boundary at a concave notch stops there, and the passes after it are its
+/// parallel curves, so the part beyond the notch is not reached.
+const SHORT_OF_99: [(&str, f64); 4] =
+    [("bez_scan.ply", 0.12), ("raw_mesh.ply", 0.98), ("roscon_puzzle_piece.ply", 0.94), ("snp_part_a493.ply", 0.97)];
+
+/// Every scan (`--units m`): a raster from edge #1 at 29.4 mm covers at
+/// least 99 % of the kept component's area within S/2 + 0.5 % of S of a
+/// pass (surface samples against the passes' chords, not the planner's
+/// report), with every point on the mesh; the scans of [`SHORT_OF_99`] at
+/// least their share there; roscon_puzzle_piece_detailed.ply says the
+/// first pass is beyond the surface (README, Limits).
+#[test]
+#[ignore = "needs ../shared/meshes/real; scripts/test.sh runs it when the folder is there"]
+fn every_scan_is_covered_by_a_raster_from_edge_1() {
+    let step = 29.4;
+    let mut failed = Vec::new();
+    for name in every_scan() {
+        let part = real(&name);
+        let edge = &part.boundary.edges[0];
+        let least = SHORT_OF_99.iter().find(|(n, _)| *n == name).map_or(0.99, |(_, share)| *share);
+        match raster_passes(Surface::from(&part), &edge.half_edges, &RasterParams::new(1, step)) {
+            Ok(r) => {
+                assert_on_mesh(&part.mesh, &r.passes);
+                let share = common::coverage_grid(&part.mesh, &r.passes, 0.505 * step);
+                println!(
+                    "{name}: edge #1 {:.0} mm, {} passes, covered {:.1} %",
+                    edge.length,
+                    r.passes.len(),
+                    100.0 * share
+                );
+                if share < least {
+                    failed.push(format!("{name}: {:.1} % (at least {:.0} %)", 100.0 * share, 100.0 * least));
+                }
+            }
+            Err(e) if name == "roscon_puzzle_piece_detailed.ply" && e.to_string().starts_with("step:") => {}
+            Err(e) => failed.push(format!("{name}: {e}")),
+        }
+    }
+    assert!(failed.is_empty(), "short of their share: {failed:?}");
+}

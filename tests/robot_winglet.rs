@@ -40,12 +40,13 @@ fn assert_reached(path: &Path, program: &RobotProgram) {
 fn default_cell_reaches_the_winglet_raster_from_edge_1_in_one_configuration() {
     let part = load("winglet_holes.stl");
     let path = winglet_raster(&part, 1);
-    // The figures BENCHMARKS.md gives ("Robot output"): 44 passes, 16,452
-    // points, 17,292 poses with the links (smooth normals, the default).
-    assert_eq!((path.passes.len(), path.points().count()), (44, 16452));
+    // The figures BENCHMARKS.md gives ("Rasters on the real scans"): 44
+    // passes, 16,615 points, 17,513 poses with the links (smooth normals,
+    // the default), since pass ends reach the boundary however far it is.
+    assert_eq!((path.passes.len(), path.points().count()), (44, 16615));
     let program = program(&part, &path, &MotionParams::default()).unwrap_or_else(|e| panic!("{e}"));
     assert_reached(&path, &program);
-    assert_eq!(program.poses.len(), 17292);
+    assert_eq!(program.poses.len(), 17513);
 }
 
 #[test]

@@ -176,8 +176,8 @@ pub fn raster_passes_with_progress(
         positive(&format!("steps[{i}]"), v)?;
     }
     let r = resample_params(p.max_gap, p.tolerance)?;
-    let mut reference = Reference::from_half_edges(s, edge)?;
     let (lo, hi) = s.mesh.bounding_box();
+    let mut reference = Reference::from_half_edges(s, edge)?.continued(s, p.step, 2.0 * lo.distance(hi));
     let smallest = p.steps.iter().copied().fold(p.step.min(p.distance(0)), f64::min);
     let max_passes = (4.0 * lo.distance(hi) / smallest) as usize + 16;
     if max_passes > 1_000_000 {

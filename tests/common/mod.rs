@@ -367,3 +367,54 @@ pub fn assert_consistent(part: &Part) {
         assert!((m.normals[f].length() - 1.0).abs() < 1e-12);
     }
 }
+
+/// As [`coverage`], for big meshes: the pass chords go into a grid of
+/// cells `radius` wide, and each sample is measured against the chords in
+/// the 27 cells around it (every chord within `radius` of it is there:
+/// a chord is entered in every cell its bounding box meets).
+pub fn coverage_grid(mesh: &Mesh, passes: &[Pass], radius: f64) -> f64 {
+    use std::collections::HashMap;
+    let cell = |p: DVec3| (p / radius).floor().as_ivec3();
+    let mut chords: Vec<[DVec3; 2]> = Vec::new();
+    let mut grid: HashMap<glam::IVec3, Vec<usize>> = HashMap::new();
+    for line in passes.iter().flat_map(polylines) {
+        let pairs: Vec<[DVec3; 2]> =
+            if line.len() == 1 { vec![[line[0], line[0]]] } else { line.windows(2).map(|w| [w[0], w[1]]).collect() };
+        for [a, b] in pairs {
+            let (lo, hi) = (cell(a.min(b)), cell(a.max(b)));
+            for x in lo.x..=hi.x {
+                for y in lo.y..=hi.y {
+                    for z in lo.z..=hi.z {
+                        grid.entry(glam::IVec3::new(x, y, z)).or_default().push(chords.len());
+                    }
+                }
+            }
+            chords.push([a, b]);
+        }
+    }
+    let near = |p: DVec3| {
+        let c = cell(p);
+        (-1..=1).flat_map(move |x| (-1..=1).flat_map(move |y| (-1..=1).map(move |z| c + glam::IVec3::new(x, y, z))))
+    };
+    let within = |p: DVec3| {
+        near(p).filter_map(|c| grid.get(&c)).flatten().any(|&i| {
+            let [a, b] = chords[i];
+            let v = b - a;
+            let t = if v.length_squared() > 0.0 { ((p - a).dot(v) / v.length_squared()).clamp(0.0, 1.0) } else { 0.0 };
+            (a + v * t).distance(p) <= radius
+        })
+    };
+    let (mut covered, mut total) = (0.0, 0.0);
+    for f in 0..mesh.face_count() {
+        let [a, b, c] = mesh.corners(f);
+        let area = mesh.face_area(f) / 4.0;
+        let g = (a + b + c) / 3.0;
+        for x in [g, (a + g) / 2.0, (b + g) / 2.0, (c + g) / 2.0] {
+            total += area;
+            if within(x) {
+                covered += area;
+            }
+        }
+    }
+    covered / total
+}

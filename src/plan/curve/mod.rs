@@ -4,7 +4,8 @@
 //! at both ends with the closest points of two skew lines (Eqs. 4–9).
 //!
 //! A reference is a boundary edge (seeds at segment middles `P_i`, planes
-//! perpendicular to the segments: Eqs. 1–3) or a previous curve (seeds at
+//! perpendicular to the segments: Eqs. 1–3), continued past its ends along
+//! the surface to the boundary where the part reaches on, or a previous curve (seeds at
 //! its points, planes perpendicular to its local tangent). Curves keep their
 //! bridged points across holes, so the next offset stays in line beyond a hole.
 //!
@@ -68,7 +69,8 @@ pub fn curve(part: &Part, p: &CurveParams) -> Result<Path, PlanError> {
     let r = resample_params(p.max_gap, p.tolerance)?;
     let edge = edge_half_edges(&part.boundary, "edge", p.edge)?;
     let s = Surface::from(part);
-    let reference = Reference::from_half_edges(s, edge)?;
+    let (lo, hi) = s.mesh.bounding_box();
+    let reference = Reference::from_half_edges(s, edge)?.continued(s, d, 2.0 * lo.distance(hi));
     let mut off = offset(s, &reference, d, &r);
     p.normals.apply(s.mesh, &mut off.segments);
     if off.segments.is_empty() {
@@ -133,7 +135,11 @@ pub fn offset(s: Surface, reference: &Reference, d: f64, r: &Resample) -> Offset
     // ends as the ends' slide does.
     let exact_lines = joined_end_rays(&reference.polylines, d);
     let level = Level::new(&exact_lines, d);
-    let ends = Ends { near: &grid, along: &grid, d, reach: 3.0 * d + 2.0 * longest, step, level: Some(&level) };
+    // Ends go on to the boundary however far the part reaches (issue 15):
+    // a pass from a short edge of a scan spans the part.
+    let (lo, hi) = s.mesh.bounding_box();
+    let reach = (3.0 * d + 2.0 * longest).max(2.0 * lo.distance(hi));
+    let ends = Ends { near: &grid, along: &grid, d, reach, step, level: Some(&level) };
     let mut out = Offset::default();
     let (runs, fills, closing) = walk_runs_and_fills(s, reference, d, &grid);
     for mut run in runs {

@@ -4,8 +4,8 @@
 //! local tangent.
 
 use crate::geom::Plane;
-use crate::plan::walk::WalkStart;
-use crate::plan::{Location, Mark, PlanError, Surface};
+use crate::plan::walk::{walk_section, SectionEnd, WalkStart};
+use crate::plan::{Location, Mark, PlanError, Surface, EPS};
 use glam::DVec3;
 
 /// A start of a perpendicular walk: a point and the reference's direction there.
@@ -102,6 +102,55 @@ impl Reference {
         r
     }
 
+    /// Each piece continued past both its ends along the surface (issue
+    /// 15): from an end, the section of the surface by the plane through it
+    /// holding its end direction (the chord from its end to its first
+    /// point `h` mm or a quarter of the piece's span away, whichever is
+    /// farther, so the teeth of a ragged scan boundary do not turn it; in
+    /// the tangent plane) and the surface normal, walked with holes bridged to
+    /// the outer boundary or `limit` mm. On a sphere the continuation of a
+    /// great-circle edge is its great circle; where the end direction leaves
+    /// the part at once (a convex corner) there is none.
+    pub fn continued(mut self, s: Surface, h: f64, limit: f64) -> Reference {
+        for (seeds, line) in self.pieces.iter_mut().zip(&mut self.polylines) {
+            let (Some(first), Some(last)) = (seeds.first().copied(), seeds.last().copied()) else { continue };
+            let h = h.max(0.25 * line[0].distance(line[line.len() - 1]));
+            let tail = continuation(s, line.iter().rev(), &last.mark, h, limit);
+            let head = continuation(s, line.iter(), &first.mark, h, limit);
+            // The tail: points appended, each chord's seed on the segment ending at its point.
+            for (q, seed) in tail {
+                if let Some(mut seed) = seed {
+                    seed.segment = line.len() - 1;
+                    seeds.push(seed);
+                }
+                line.push(q);
+            }
+            // The head: walked outward, so put in reversed, tangents turned to the piece's way.
+            let m = head.len();
+            let mut points = Vec::with_capacity(m + line.len());
+            let mut before = Vec::new();
+            for (j, (q, seed)) in head.into_iter().enumerate().rev() {
+                points.push(q);
+                if let Some(seed) = seed {
+                    let tangent = -seed.tangent;
+                    let away = seed.mark.n.cross(tangent).normalize_or_zero();
+                    let mark = Mark { away, ..seed.mark };
+                    before.push(Seed { mark, tangent, segment: m - 1 - j });
+                }
+            }
+            if m > 0 {
+                points.append(line);
+                *line = points;
+                for seed in seeds.iter_mut() {
+                    seed.segment += m;
+                }
+                before.append(seeds);
+                *seeds = before;
+            }
+        }
+        self
+    }
+
     pub fn is_empty(&self) -> bool {
         self.pieces.is_empty()
     }
@@ -120,4 +169,56 @@ pub fn seed_start(seed: &Seed) -> Option<WalkStart> {
         plane: Plane::through(seed.mark.p, seed.tangent)?,
         toward: seed.mark.away,
     })
+}
+
+/// The continuation of a piece past the end `line` starts from (it runs
+/// from that end inward; `end` is the seed nearest that end): the points of
+/// the surface section walked outward (see [`Reference::continued`]), each
+/// with the seed of the chord ending there (none across a hole), whose
+/// tangent points outward.
+fn continuation<'a>(
+    s: Surface,
+    mut line: impl Iterator<Item = &'a DVec3>,
+    end: &Mark,
+    h: f64,
+    limit: f64,
+) -> Vec<(DVec3, Option<Seed>)> {
+    let mut out = Vec::new();
+    let (Some(&p), Location::Face(f)) = (line.next(), end.at) else { return out };
+    let mut back = p;
+    for &q in line {
+        back = q;
+        if q.distance(p) >= h {
+            break;
+        }
+    }
+    let n = end.n;
+    let Some(t) = ((p - back) - n * n.dot(p - back)).try_normalize() else { return out };
+    let Some(plane) = Plane::through(p, t.cross(n)) else { return out };
+    let start = WalkStart { p, at: Location::Face(f), plane, toward: t };
+    let mut last = p;
+    let stop = walk_section(s, &start, true, |ch| {
+        if ch.before > limit {
+            return false;
+        }
+        let ahead = (ch.b - p).dot(t) > EPS && ch.b.distance(last) > EPS;
+        if ahead {
+            let seed = match ch.at {
+                Location::Face(g) => (ch.b - ch.a).try_normalize().map(|tangent| {
+                    let n = s.mesh.normals[g as usize];
+                    let mark =
+                        Mark { p: 0.5 * (ch.a + ch.b), at: ch.at, n, away: n.cross(tangent).normalize_or_zero() };
+                    Seed { mark, tangent, segment: 0 }
+                }),
+                Location::Hole(_) => None,
+            };
+            out.push((ch.b, seed));
+            last = ch.b;
+        }
+        true
+    });
+    if matches!(stop, SectionEnd::Lost) {
+        out.clear();
+    }
+    out
 }

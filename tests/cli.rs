@@ -243,5 +243,7 @@ fn a_part_under_ten_units_across_is_read_in_metres_and_said_so() {
     let err = String::from_utf8_lossy(&raster.stderr);
     assert!(raster.status.success(), "{err}");
     assert!(err.lines().any(|l| l.starts_with("plate_m.obj: read in metres")), "{err}");
+    // The raster says how much of the part its passes cover.
+    assert!(err.lines().any(|l| l.starts_with("covers ") && l.contains("% of the part within half a step")), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }

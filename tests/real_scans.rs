@@ -273,3 +273,36 @@ fn every_scan_is_covered_by_a_raster_from_edge_1() {
     }
     assert!(failed.is_empty(), "short of their share: {failed:?}");
 }
+
+/// `mft raster` says how much of the part its passes cover; from a short
+/// edge of a ragged scan (bez_scan.ply #1, 57 mm) it warns, and names the
+/// longest edge with the share that covers.
+#[test]
+#[ignore = "needs ../shared/meshes/real; scripts/test.sh runs it when the folder is there"]
+fn a_raster_from_a_short_edge_warns_and_names_the_longest_edge() {
+    let out_dir = std::env::temp_dir().join(format!("mft-coverage-{}", std::process::id()));
+    std::fs::create_dir_all(&out_dir).unwrap();
+    let scan = scan_path("bez_scan.ply");
+    let raster = |edge: &str| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_mft"))
+            .args(["raster", scan.to_str().unwrap(), "--edge", edge, "--step", "29.4", "-o"])
+            .arg(out_dir.join("p.json"))
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
+    let short = raster("1");
+    let share = |text: &str| -> f64 {
+        let line = text.lines().find(|l| l.starts_with("covers ")).unwrap_or_else(|| panic!("{text}"));
+        line["covers ".len()..].split(' ').next().unwrap().parse().unwrap()
+    };
+    assert!(share(&short) < 99.0, "{short}");
+    let warning = short.lines().find(|l| l.starts_with("warning: ")).unwrap_or_else(|| panic!("{short}"));
+    let part = real("bez_scan.ply");
+    let longest = part.boundary.edges.iter().max_by(|a, b| a.length.total_cmp(&b.length)).unwrap().id;
+    assert!(warning.contains(&format!("the longest edge, #{longest}, covers")), "{warning}");
+    let long = raster(&longest.to_string());
+    assert!(share(&long) > share(&short), "{long}");
+    std::fs::remove_dir_all(&out_dir).ok();
+}

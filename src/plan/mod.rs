@@ -7,6 +7,7 @@
 //! [`PlanRequest`] names one of the planners with its parameters, and
 //! [`plan`] runs it.
 
+pub mod coverage;
 pub mod curve;
 mod error;
 pub mod lift;

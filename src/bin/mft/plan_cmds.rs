@@ -7,6 +7,7 @@ use crate::plan_args::{edge_by_point, EdgeArgs, OutputArgs, SampleArgs};
 use clap::Args;
 use mft::mesh::{load_file, Part};
 use mft::path::Path;
+use mft::plan::coverage::{raster_coverage, ENOUGH};
 use mft::plan::{
     Centre, CurveParams, Normals, PlanRequest, PointParams, RasterParams, SpiralParams, DEFAULT_ANGLES_PER_TURN,
     DEFAULT_STEP,
@@ -160,7 +161,16 @@ pub fn raster(a: &RasterArgs) -> Result<(), String> {
         fill_holes: !a.no_fill,
         normals: a.common.normals,
     };
-    let path = plan(&part, &PlanRequest::Raster(params))?;
+    let path = plan(&part, &PlanRequest::Raster(params.clone()))?;
+    let c = raster_coverage(&part, &path, &params);
+    eprintln!("covers {:.1} % of the part within half a step of a pass", 100.0 * c.share);
+    if c.share < ENOUGH {
+        let hint = match c.better {
+            Some((edge, share)) => format!("; the longest edge, #{edge}, covers {:.1} %", 100.0 * share),
+            None => String::new(),
+        };
+        eprintln!("warning: {:.1} % of the part has no pass within half a step{hint}", 100.0 * (1.0 - c.share));
+    }
     a.common.finish(&part, &path)
 }
 

@@ -13,8 +13,10 @@ use crate::defaults::Defaults;
 use crate::export::csv::write_path_csv;
 use crate::mesh::query::MeshBvh;
 use crate::mesh::{load_bytes, LoadOptions, Part};
-use crate::path::Path;
+use crate::path::{Path, PathKind};
+use crate::plan::coverage::{raster_coverage, Coverage};
 use crate::plan::PlanRequest;
+use crate::plan::RasterParams;
 use crate::robot::{program, Program, ProgramRequest};
 use crate::view::{PartView, PathView, PickHit, ProgramSummary, ProgramView, DISPLAY_TRIANGLES};
 use js_sys::Function;
@@ -126,6 +128,19 @@ impl Planner {
     #[wasm_bindgen(js_name = programSummary)]
     pub fn program_summary(&self, request: Option<Ts<ProgramRequest>>) -> Result<Ts<ProgramSummary>, JsError> {
         Ok(ProgramSummary::new(&self.robot_program(request)?).into_ts()?)
+    }
+
+    /// The coverage of the path last planned when it is a raster
+    /// (`mft::plan::coverage::raster_coverage`: its share of the part's area
+    /// within half a step of a pass and, under 99 %, the longest edge when
+    /// its raster covers more), or `undefined` for other kinds.
+    pub fn coverage(&self) -> Result<Option<Ts<Coverage>>, JsError> {
+        let (part, path) = self.planned()?;
+        let Ok(params) = serde_json::from_value::<RasterParams>(path.params.clone()) else { return Ok(None) };
+        if path.kind != PathKind::Raster {
+            return Ok(None);
+        }
+        Ok(Some(raster_coverage(part, path, &params).into_ts()?))
     }
 
     /// The triangle hit first by the ray `origin + t * direction` (t ≥ 0),

@@ -10,7 +10,8 @@ use std::collections::HashMap;
 
 /// A raster's coverage, and when it is short of [`ENOUGH`], a reference
 /// that covers more.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify))]
 pub struct Coverage {
     /// Share of the part's area within S/2 (plus 0.5 % of S) of a pass, 0–1.
     pub share: f64,

@@ -55,3 +55,30 @@ test("a scan in metres opens in metres with a notice, and one click reads it in 
   assert.equal(await noticeShown(), false, "an explicit unit is not announced");
   assert.deepEqual(errors, []);
 });
+
+test("a raster from a short edge of the scan shows its coverage and warns, naming the longest edge", async () => {
+  await planner().locator("#units").selectOption("auto");
+  await page.waitForFunction(() =>
+    /Size1,277 × 562 × 206 mm/.test(
+      document.querySelector("mft-planner").shadowRoot.querySelector(".part-stats").textContent,
+    ),
+  );
+  await page.evaluate(() => document.querySelector("mft-planner").plan({ kind: "raster", edge: 1, step: 29.4 }));
+  await page.waitForFunction(
+    () => document.querySelector("mft-planner").shadowRoot.querySelector(".result .coverage") !== null,
+    null,
+    { timeout: 60000 },
+  );
+  const share = Number((await shadowText(page, ".result .coverage")).replace(" %", ""));
+  assert.ok(share > 50 && share < 99, `coverage ${share} %`);
+  const longest = await page.evaluate(() => {
+    const edges = document.querySelector("mft-planner").mesh.edges;
+    return edges.reduce((a, b) => (b.length > a.length ? b : a)).id;
+  });
+  const warnings = await shadowText(page, ".warnings");
+  assert.match(
+    warnings,
+    new RegExp(`of the part has no pass within half a step; the longest edge, #${longest}, covers`),
+  );
+  assert.deepEqual(errors, []);
+});

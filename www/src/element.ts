@@ -361,6 +361,7 @@ export class MftPlanner extends HTMLElement {
       }
       await nextTask();
       await this.updateRobot();
+      await this.updateCoverage(request);
       if (fresh) this.emit("mft-plan-done", { stats: summary.stats, ms });
       return summary;
     } catch (e) {
@@ -376,6 +377,19 @@ export class MftPlanner extends HTMLElement {
       this.$(".stage").textContent = "";
       this.setBusy(false);
     }
+  }
+
+  /** A raster's share of the part within half a step of a pass, shown in the Result section. */
+  private async updateCoverage(request: PlanRequest): Promise<void> {
+    this.results.coverage = null;
+    if (request.kind === "raster") {
+      try {
+        this.results.coverage = (await this.client!.coverage()) ?? null;
+      } catch (e) {
+        this.fail("coverage", e);
+      }
+    }
+    this.showResult();
   }
 
   /** Shows a planned path: the page keeps its summary, the view draws it (its buffers go to the view). */
@@ -396,6 +410,7 @@ export class MftPlanner extends HTMLElement {
 
   private setPath(path: MftPlanner["path"]): void {
     this.path = path;
+    this.results.coverage = null;
     this.results.robot = null;
     this.results.robotError = null;
     this.showResult();

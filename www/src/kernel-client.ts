@@ -111,6 +111,11 @@ export class KernelClient {
     return (await this.call({ op: "pathJson" })).value;
   }
 
+  /** The coverage of the raster planned last (undefined for other kinds). */
+  async coverage(): Promise<Answers["coverage"]> {
+    return (await this.call({ op: "coverage" })).value;
+  }
+
   /** One line a point of the path planned last: pass, segment, point, position, normal, face. */
   async pathPointsCsv(): Promise<string> {
     return (await this.call({ op: "pathPointsCsv" })).value;

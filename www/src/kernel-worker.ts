@@ -66,6 +66,8 @@ async function answer(p: Planner, req: Exclude<Request, { op: "display" }>): Pro
     }
     case "pathJson":
       return p.pathJson();
+    case "coverage":
+      return p.coverage();
     case "pathPointsCsv":
       return p.pathPointsCsv();
     case "program":

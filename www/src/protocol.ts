@@ -4,6 +4,7 @@
 // library's Rust types; only the envelopes are written here. The contract
 // itself is in docs/design.md ("The wasm surface").
 import type {
+  Coverage,
   Defaults,
   LoadOptions,
   PartView,
@@ -42,6 +43,7 @@ export type Request =
     }
   | { id: number; op: "plan"; request: PlanRequest }
   | { id: number; op: "pathJson" }
+  | { id: number; op: "coverage" }
   | { id: number; op: "pathPointsCsv" }
   | { id: number; op: "program"; request: ProgramRequest }
   | { id: number; op: "programSummary"; request: ProgramRequest }
@@ -55,6 +57,8 @@ export interface Answers {
   load: MeshSummary & Partial<Pick<PartView, "display">>;
   plan: PathView;
   pathJson: string;
+  /** The raster's coverage; undefined for other kinds. */
+  coverage: Coverage | undefined;
   pathPointsCsv: string;
   program: ProgramView;
   programSummary: ProgramSummary;

@@ -3,7 +3,7 @@
 // Export buttons.
 import { baseName, download } from "./exports";
 import type { MeshSummary, PathSummary } from "./protocol";
-import type { ProgramSummary, ProgramView } from "../pkg/mft";
+import type { Coverage, ProgramSummary, ProgramView } from "../pkg/mft";
 import { esc, fmt, html, Panel } from "./template";
 
 const EXPORTS = [".export-krl", ".export-json", ".export-csv"];
@@ -25,6 +25,8 @@ export class ResultsPanel extends Panel<ResultsHost> {
   /** The current plan's robot program (cycle time, poses, warnings), or why there is none. */
   robot: ProgramSummary | null = null;
   robotError: string | null = null;
+  /** The current raster's coverage (null for other kinds, or before it is known). */
+  coverage: Coverage | null = null;
 
   /** Listens to the Export buttons (after the markup is made). */
   bind(): void {
@@ -97,10 +99,19 @@ export class ResultsPanel extends Panel<ResultsHost> {
       dl.innerHTML = html`<dt>Kind</dt><dd>${path.kind}</dd><dt>Passes</dt><dd>${s.passes}</dd><dt>Segments</dt><dd>${s.segments}</dd>
         <dt>Points</dt><dd>${s.points.toLocaleString("en-GB")}</dd><dt>Length</dt><dd>${fmt(s.length / 1000, 3)} m</dd>
         <dt>Cycle time</dt><dd>${this.robot ? fmt(this.robot.cycleTime, 1) + " s" : s.cycleTime !== undefined ? fmt(s.cycleTime, 1) + " s" : this.robotError ? "— (no robot program)" : "…"}</dd>
+        ${this.coverage ? `<dt title="Share of the part's area within half a step of a pass">Coverage</dt><dd class="coverage">${fmt(100 * this.coverage.share, 1)} %</dd>` : ""}
         ${this.robot ? `<dt>Robot poses · S</dt><dd>${this.robot.poses.toLocaleString("en-GB")} · 'B${this.robot.status.toString(2).padStart(3, "0")}'</dd>` : ""}`;
     }
     const items: { text: string; kind: "warning" | "repair" }[] = [];
     for (const w of mesh?.warnings ?? []) items.push({ text: w, kind: "warning" });
+    const c = path ? this.coverage : null;
+    if (c && c.share < 0.99) {
+      const better = c.better ? `; the longest edge, #${c.better[0]}, covers ${fmt(100 * c.better[1], 1)} %` : "";
+      items.push({
+        text: `${fmt(100 * (1 - c.share), 1)} % of the part has no pass within half a step${better}`,
+        kind: "warning",
+      });
+    }
     if (this.robotError) items.push({ text: `Robot program: ${this.robotError}`, kind: "warning" });
     for (const w of this.robot?.warnings ?? []) items.push({ text: w, kind: "warning" });
     for (const r of mesh?.repairs ?? []) items.push({ text: r, kind: "repair" });

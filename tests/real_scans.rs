@@ -173,8 +173,31 @@ fn multi_component_scans_report_their_components_and_non_manifold_edges() {
 #[test]
 #[ignore = "needs ../shared/meshes/real; scripts/test.sh runs it when the folder is there"]
 fn a_mesh_in_metres_loaded_as_millimetres_gets_a_warning() {
-    let part = load_file(&scan_path("snp_wok.ply"), &LoadOptions::default()).unwrap();
+    let mm = LoadOptions { units: mft::mesh::Units::Mm, ..LoadOptions::default() };
+    let part = load_file(&scan_path("snp_wok.ply"), &mm).unwrap();
     assert!(part.warnings.iter().any(|w| w.contains("probably in metres")), "{:?}", part.warnings);
+    assert_eq!((part.units, &part.units_notice), (mft::mesh::Units::Mm, &None));
+}
+
+/// With no unit given, a scan under 10 units across is read in metres, and
+/// one line says so; an explicit unit wins.
+#[test]
+#[ignore = "needs ../shared/meshes/real; scripts/test.sh runs it when the folder is there"]
+fn a_scan_in_metres_is_read_in_metres_by_default() {
+    let part = load_file(&scan_path("raw_mesh.ply"), &LoadOptions::default()).unwrap();
+    assert_eq!(part.units, mft::mesh::Units::M);
+    let area_m2 = part.mesh.area() / 1e6;
+    assert!((area_m2 - 0.50).abs() < 0.005, "area {area_m2} m²");
+    let notice = part.units_notice.as_deref().unwrap_or_default();
+    assert!(notice.starts_with("read in metres") && notice.contains("--units mm"), "{notice:?}");
+    assert!(!part.warnings.iter().any(|w| w.contains("probably in metres")), "{:?}", part.warnings);
+    let metres =
+        load_file(&scan_path("raw_mesh.ply"), &LoadOptions { units: mft::mesh::Units::M, ..LoadOptions::default() })
+            .unwrap();
+    assert_eq!((metres.mesh.area(), metres.boundary.edges.len()), (part.mesh.area(), part.boundary.edges.len()));
+    assert_eq!(metres.units_notice, None, "an explicit unit is not announced");
+    let mm = LoadOptions { units: mft::mesh::Units::Mm, ..LoadOptions::default() };
+    assert!(load_file(&scan_path("raw_mesh.ply"), &mm).unwrap().mesh.area() < 1.0, "explicit --units mm wins");
 }
 
 // ---------------------------------------------------------------- planning (from tests/plan_shared.rs)
@@ -206,4 +229,80 @@ fn real_scans_plan_on_the_mesh_or_name_the_parameter() {
             part.boundary.edges.len()
         );
     }
+}
+
+/// The scans a raster from edge #1 does not yet cover to 99 %, with the
+/// share each reaches (README, Limits): a pass that meets the outer
+/// boundary at a concave notch stops there, and the passes after it are its
+/// parallel curves, so the part beyond the notch is not reached.
+const SHORT_OF_99: [(&str, f64); 4] =
+    [("bez_scan.ply", 0.12), ("raw_mesh.ply", 0.98), ("roscon_puzzle_piece.ply", 0.94), ("snp_part_a493.ply", 0.97)];
+
+/// Every scan (`--units m`): a raster from edge #1 at 29.4 mm covers at
+/// least 99 % of the kept component's area within S/2 + 0.5 % of S of a
+/// pass (surface samples against the passes' chords, not the planner's
+/// report), with every point on the mesh; the scans of [`SHORT_OF_99`] at
+/// least their share there; roscon_puzzle_piece_detailed.ply says the
+/// first pass is beyond the surface (README, Limits).
+#[test]
+#[ignore = "needs ../shared/meshes/real; scripts/test.sh runs it when the folder is there"]
+fn every_scan_is_covered_by_a_raster_from_edge_1() {
+    let step = 29.4;
+    let mut failed = Vec::new();
+    for name in every_scan() {
+        let part = real(&name);
+        let edge = &part.boundary.edges[0];
+        let least = SHORT_OF_99.iter().find(|(n, _)| *n == name).map_or(0.99, |(_, share)| *share);
+        match raster_passes(Surface::from(&part), &edge.half_edges, &RasterParams::new(1, step)) {
+            Ok(r) => {
+                assert_on_mesh(&part.mesh, &r.passes);
+                let share = common::coverage_grid(&part.mesh, &r.passes, 0.505 * step);
+                println!(
+                    "{name}: edge #1 {:.0} mm, {} passes, covered {:.1} %",
+                    edge.length,
+                    r.passes.len(),
+                    100.0 * share
+                );
+                if share < least {
+                    failed.push(format!("{name}: {:.1} % (at least {:.0} %)", 100.0 * share, 100.0 * least));
+                }
+            }
+            Err(e) if name == "roscon_puzzle_piece_detailed.ply" && e.to_string().starts_with("step:") => {}
+            Err(e) => failed.push(format!("{name}: {e}")),
+        }
+    }
+    assert!(failed.is_empty(), "short of their share: {failed:?}");
+}
+
+/// `mft raster` says how much of the part its passes cover; from a short
+/// edge of a ragged scan (bez_scan.ply #1, 57 mm) it warns, and names the
+/// longest edge with the share that covers.
+#[test]
+#[ignore = "needs ../shared/meshes/real; scripts/test.sh runs it when the folder is there"]
+fn a_raster_from_a_short_edge_warns_and_names_the_longest_edge() {
+    let out_dir = std::env::temp_dir().join(format!("mft-coverage-{}", std::process::id()));
+    std::fs::create_dir_all(&out_dir).unwrap();
+    let scan = scan_path("bez_scan.ply");
+    let raster = |edge: &str| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_mft"))
+            .args(["raster", scan.to_str().unwrap(), "--edge", edge, "--step", "29.4", "-o"])
+            .arg(out_dir.join("p.json"))
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
+    let short = raster("1");
+    let share = |text: &str| -> f64 {
+        let line = text.lines().find(|l| l.starts_with("covers ")).unwrap_or_else(|| panic!("{text}"));
+        line["covers ".len()..].split(' ').next().unwrap().parse().unwrap()
+    };
+    assert!(share(&short) < 99.0, "{short}");
+    let warning = short.lines().find(|l| l.starts_with("warning: ")).unwrap_or_else(|| panic!("{short}"));
+    let part = real("bez_scan.ply");
+    let longest = part.boundary.edges.iter().max_by(|a, b| a.length.total_cmp(&b.length)).unwrap().id;
+    assert!(warning.contains(&format!("the longest edge, #{longest}, covers")), "{warning}");
+    let long = raster(&longest.to_string());
+    assert!(share(&long) > share(&short), "{long}");
+    std::fs::remove_dir_all(&out_dir).ok();
 }

@@ -57,8 +57,8 @@ fn the_winglet_rasters_from_all_four_edges_are_reached_at_100_and_300_mm_per_s()
         let path = winglet_raster(&part, edge);
         if edge == 1 {
             // The figures BENCHMARKS.md gives ("Robot output"): 44 passes,
-            // 16,452 points (smooth normals, the default).
-            assert_eq!((path.passes.len(), path.points().count()), (44, 16452));
+            // 16,615 points (smooth normals, the default; pass ends reach the boundary).
+            assert_eq!((path.passes.len(), path.points().count()), (44, 16615));
         }
         for speed in [100.0, 300.0] {
             let what = format!("edge #{edge} at {speed} mm/s");

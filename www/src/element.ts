@@ -475,6 +475,7 @@ export class MftPlanner extends HTMLElement {
       }
       await nextTask();
       await this.updateRobot();
+      await this.updateCoverage(request);
       if (fresh) this.emit("mft-plan-done", { stats: summary.stats, ms });
       return summary;
     } catch (e) {
@@ -490,6 +491,19 @@ export class MftPlanner extends HTMLElement {
       this.$(".stage").textContent = "";
       this.setBusy(false);
     }
+  }
+
+  /** A raster's share of the part within half a step of a pass, shown in the Result section. */
+  private async updateCoverage(request: PlanRequest): Promise<void> {
+    this.results.coverage = null;
+    if (request.kind === "raster") {
+      try {
+        this.results.coverage = (await this.client!.coverage()) ?? null;
+      } catch (e) {
+        this.fail("coverage", e);
+      }
+    }
+    this.showResult();
   }
 
   /** Shows a planned path: the page keeps its summary, the view draws it (its buffers go to the view). */
@@ -511,6 +525,7 @@ export class MftPlanner extends HTMLElement {
   private setPath(path: MftPlanner["path"]): void {
     this.path = path;
     this.viewer?.setRobot(null);
+    this.results.coverage = null;
     this.results.robot = null;
     this.results.robotError = null;
     this.results.reach = null;
@@ -658,6 +673,10 @@ export class MftPlanner extends HTMLElement {
     this.$<HTMLSelectElement>("#units").addEventListener("change", () => {
       if (this.blob) void this.openBlob(this.blob, this.name, true);
     });
+    this.$(".units-mm").addEventListener("click", () => {
+      this.$<HTMLSelectElement>("#units").value = "mm";
+      if (this.blob) void this.openBlob(this.blob, this.name, true);
+    });
     this.$(".plan").addEventListener("click", () => void this.runPlan());
     this.$(".cancel").addEventListener("click", () => this.cancel());
     this.$(".message .close").addEventListener("click", () => this.hideMessage());
@@ -687,6 +706,10 @@ export class MftPlanner extends HTMLElement {
   private showMesh(): void {
     const m = this.mesh!;
     this.$(".empty").hidden = true;
+    // Beside the part: the unit the automatic choice took, and one click back to millimetres.
+    const notice = this.$(".units-notice");
+    notice.hidden = !m.unitsNotice;
+    notice.querySelector(".text")!.textContent = m.unitsNotice ?? "";
     this.$(".file").textContent = `${m.name} · ${m.triangles.toLocaleString("en-GB")} triangles`;
     this.results.showPart(m);
     this.form.showEdges(m);

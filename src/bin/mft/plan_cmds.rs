@@ -162,7 +162,10 @@ pub fn raster(a: &RasterArgs) -> Result<(), String> {
         normals: a.common.normals,
     };
     let path = plan(&part, &PlanRequest::Raster(params.clone()))?;
+    // Said once the path file and any robot program are written, so a
+    // refused robot option or an unreachable pose stays the only line.
     let c = raster_coverage(&part, &path, &params);
+    a.common.finish(&part, &path)?;
     eprintln!("covers {:.1} % of the part within half a step of a pass", 100.0 * c.share);
     if c.share < ENOUGH {
         let hint = match c.better {
@@ -171,7 +174,7 @@ pub fn raster(a: &RasterArgs) -> Result<(), String> {
         };
         eprintln!("warning: {:.1} % of the part has no pass within half a step{hint}", 100.0 * (1.0 - c.share));
     }
-    a.common.finish(&part, &path)
+    Ok(())
 }
 
 /// The point at surface distance D1 from one edge and D2 from another (paper Fig. 9a).

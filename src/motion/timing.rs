@@ -138,7 +138,10 @@ impl Steps {
 /// corner (over [`SHARP`]) the speed is also capped for the stream through
 /// the poses unrounded, as the bridge interpolates them: the velocity
 /// turns by v·|Δu| within the shorter step ds (at least [`PASS_STEP`]), so
-/// v ≤ √(a·ds / (2|Δu|)). Steps no cap touches keep the paper's times.
+/// v ≤ √(a·ds / (2|Δu|)). Every corner is also capped as taken pose to
+/// pose over the mean step ds̄ of its two (v ≤ √(a·ds̄ / |Δu|),
+/// v ≤ √(0.5·α·ds̄ / |Δw|)), so a stream that does not round keeps the
+/// limits too. Steps no cap touches keep the paper's times.
 fn blend_timing(w: &[TimedWaypoint], params: &MotionParams) -> (Vec<f64>, Vec<f64>) {
     let n = w.len();
     let st = Steps::new(w);
@@ -193,6 +196,24 @@ fn blend_timing(w: &[TimedWaypoint], params: &MotionParams) -> (Vec<f64>, Vec<f6
             let du = 2.0 * (0.5 * turn[i]).sin();
             let dmin = ds[i - 1].min(ds[i]).max(PASS_STEP);
             cap[i] = cap[i].min((a * dmin / (2.0 * du)).sqrt());
+        }
+        // Every corner, sharp or not, taken pose to pose: the velocity
+        // turns by v·|Δu| and the tool's rate of turn changes by v²·Δw
+        // over the mean step: within a (on a scan at speed nothing else
+        // asks for acceleration) and within the share of α the blends have.
+        // The caps hold at the corner's pose and its two neighbours, whose
+        // speeds time the two steps.
+        let mean = 0.5 * (ds[i - 1] + ds[i]);
+        let du = 2.0 * (0.5 * turn[i]).sin();
+        let mut c = f64::INFINITY;
+        if mean > 0.0 && du > 0.0 {
+            c = c.min((a * mean / du).sqrt());
+        }
+        if mean > 0.0 && twist[i] > 0.0 {
+            c = c.min((0.5 * alpha * mean / twist[i]).sqrt());
+        }
+        for v in &mut cap[i - 1..=i + 1] {
+            *v = v.min(c);
         }
     }
     let mut seg_accel = vec![ALONG * a; n - 1];

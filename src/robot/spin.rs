@@ -219,7 +219,45 @@ fn free_angles(
             angles[i] = a0 + (a1 - a0) * f;
         }
     }
-    (angles, s_best as u8)
+    let window = motion.speed * station_time;
+    (averaged(tcps, &angles, window), s_best as u8)
+}
+
+/// `angles` (a function of the length along `tcps`, linear between
+/// stations, so its rate jumps at each) averaged over `window` mm around
+/// each pose (held at the ends): the rate then changes evenly over the
+/// window, so the spin's angular acceleration is bounded (the rate's jump
+/// over the window's time) instead of a kink the pose-to-pose stream takes
+/// at once. The average stays within half a window's turn of the search's
+/// angles; the reach of every pose is judged on the averaged ones.
+fn averaged(tcps: &[DAffine3], angles: &[f64], window: f64) -> Vec<f64> {
+    let n = angles.len();
+    if n < 2 || window <= 0.0 {
+        return angles.to_vec();
+    }
+    let mut s = vec![0.0; n];
+    for i in 1..n {
+        s[i] = s[i - 1] + tcps[i].translation.distance(tcps[i - 1].translation);
+    }
+    // The integral of the angle over the length up to each pose (trapezoids).
+    let mut area = vec![0.0; n];
+    for i in 1..n {
+        area[i] = area[i - 1] + 0.5 * (angles[i] + angles[i - 1]) * (s[i] - s[i - 1]);
+    }
+    // The integral up to length x, the angle held before the first and after the last pose.
+    let integral = |x: f64| -> f64 {
+        if x <= s[0] {
+            return angles[0] * (x - s[0]);
+        }
+        if x >= s[n - 1] {
+            return area[n - 1] + angles[n - 1] * (x - s[n - 1]);
+        }
+        let j = s.partition_point(|&y| y <= x).clamp(1, n - 1);
+        let (l, f) = (s[j] - s[j - 1], x - s[j - 1]);
+        let at = if l > 0.0 { angles[j - 1] + (angles[j] - angles[j - 1]) * f / l } else { angles[j] };
+        area[j - 1] + 0.5 * (angles[j - 1] + at) * f
+    };
+    (0..n).map(|i| (integral(s[i] + 0.5 * window) - integral(s[i] - 0.5 * window)) / window).collect()
 }
 
 /// Angle (radians) of grid state `k`.

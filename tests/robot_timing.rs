@@ -293,3 +293,13 @@ fn a_fast_turning_tool_is_slowed_to_the_orientation_limits() {
     let fastest = assert_limits(&p, &m);
     assert!(fastest > 0.9 * m.max_rot_speed, "the orientation rate is what limits here: {fastest:.1} deg/s");
 }
+
+// Edge #2 at 300 mm/s and edge #4 are not held yet (BENCHMARKS.md,
+// "Timing on the blended path"): edge #2 at 300 mm/s keeps 45.65 % of its
+// scan length within 2 % of the speed (cycle 1.237× the least), and edge
+// #4 asks 717 mm/s² at 100 mm/s (603 at 300) into pose 16,877 on the
+// blended tangent. Both are open in issue 14.
+#[test]
+fn edge_2_at_100_mm_s() {
+    check(2, 100.0);
+}

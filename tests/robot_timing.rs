@@ -24,25 +24,29 @@ use mft::robot::cell::Cell;
 use mft::robot::config::ConfigParams;
 use mft::robot::{plan_program, ProgramPose, RobotProgram};
 
-fn winglet_program(edge: usize, speed: f64) -> (RobotProgram, MotionParams) {
+fn winglet_program(edge: usize, speed: f64, accel: f64) -> (RobotProgram, MotionParams) {
     let part = load("winglet_holes.stl");
     let path = raster(&part, &RasterParams::new(edge, 29.4)).unwrap_or_else(|e| panic!("edge #{edge}: {e}"));
-    let m = MotionParams { speed, ..MotionParams::default() };
+    let m = MotionParams { speed, accel, ..MotionParams::default() };
     let p = plan_program(&path, Some(&part.mesh), &Cell::default_cell(), &m, &ConfigParams::default())
         .unwrap_or_else(|e| panic!("edge #{edge}: {e}"));
     (p, m)
 }
 
-/// Runs of consecutive poses: a scan run is a stretch of scan poses; a
-/// link is everything between two scan runs (its end poses are the scans').
-/// Each as (is a scan, first pose, last pose).
+/// Runs of consecutive poses: a scan run is a stretch of scan poses of one
+/// portion (one pass, at rest at both ends); a link is everything between
+/// two scan runs (its end poses are the scans', so a link of one step
+/// between two passes is a run of its own). Each as (is a scan, first
+/// pose, last pose).
 fn runs(q: &[ProgramPose]) -> Vec<(bool, usize, usize)> {
+    let scan_step =
+        |k: usize| q[k].kind == PoseKind::Scan && q[k + 1].kind == PoseKind::Scan && q[k].portion == q[k + 1].portion;
     let mut out = Vec::new();
     let mut i = 0;
     while i + 1 < q.len() {
-        let scan = q[i].kind == PoseKind::Scan && q[i + 1].kind == PoseKind::Scan;
+        let scan = scan_step(i);
         let mut j = i + 1;
-        while j + 1 < q.len() && (q[j].kind == PoseKind::Scan && q[j + 1].kind == PoseKind::Scan) == scan {
+        while j + 1 < q.len() && scan_step(j) == scan {
             j += 1;
         }
         out.push((scan, i, j));
@@ -225,13 +229,17 @@ fn assert_ramps(p: &RobotProgram, m: &MotionParams) {
 }
 
 fn check(edge: usize, speed: f64) {
-    let (p, m) = winglet_program(edge, speed);
+    check_at(edge, speed, MotionParams::default().accel);
+}
+
+fn check_at(edge: usize, speed: f64, accel: f64) {
+    let (p, m) = winglet_program(edge, speed, accel);
     assert_limits(&p, &m);
     assert_ramps(&p, &m);
     let (least, core, steady) = figures(&p, &m);
     let ratio = p.cycle_time / least;
     println!(
-        "edge #{edge}, {speed} mm/s: cycle {:.1} s, least {least:.1} s ({ratio:.3}×), within 2 %: {:.2} % of {:.1} m",
+        "edge #{edge}, {speed} mm/s, {accel} mm/s²: cycle {:.1} s, least {least:.1} s ({ratio:.3}×), within 2 %: {:.2} % of {:.1} m",
         p.cycle_time,
         100.0 * steady / core,
         core / 1000.0
@@ -294,12 +302,23 @@ fn a_fast_turning_tool_is_slowed_to_the_orientation_limits() {
     assert!(fastest > 0.9 * m.max_rot_speed, "the orientation rate is what limits here: {fastest:.1} deg/s");
 }
 
-// Edge #2 at 300 mm/s and edge #4 are not held yet (BENCHMARKS.md,
-// "Timing on the blended path"): edge #2 at 300 mm/s keeps 45.65 % of its
-// scan length within 2 % of the speed (cycle 1.237× the least), and edge
-// #4 asks 717 mm/s² at 100 mm/s (603 at 300) into pose 16,877 on the
-// blended tangent. Both are open in issue 14.
+// From edges #2 and #4 the passes run round the winglet's leading edge,
+// where at 300 mm/s the TCP path's radius is below v²/(0.6·a) = 300 mm
+// under the default 500 mm/s²: the blends' cap brakes there, and half the
+// scan length is under the speed (BENCHMARKS.md, "Timing on the blended
+// path"). With an acceleration the arm can give, edge #4 holds the bounds;
+// edge #2 then keeps 98.01 % at speed but takes 1.103× the least time (open).
+#[test]
+fn edge_4_at_300_mm_s_with_2000_mm_s2() {
+    check_at(4, 300.0, 2000.0);
+}
+
 #[test]
 fn edge_2_at_100_mm_s() {
     check(2, 100.0);
+}
+
+#[test]
+fn edge_4_at_100_mm_s() {
+    check(4, 100.0);
 }

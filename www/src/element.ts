@@ -573,7 +573,7 @@ export class MftPlanner extends HTMLElement {
     this.results.reach = null;
     if (!path) return;
     let reach: ReachSummary;
-    let reachView: ReachView | null = null;
+    let reachView: ReachView | null;
     try {
       const { robot, ...summary } = await this.client!.programSummary(this.programRequest());
       if (this.path !== path) return;

@@ -189,7 +189,9 @@ fn a_scan_in_metres_is_read_in_metres_by_default() {
     let area_m2 = part.mesh.area() / 1e6;
     assert!((area_m2 - 0.50).abs() < 0.005, "area {area_m2} m²");
     let notice = part.units_notice.as_deref().unwrap_or_default();
-    assert!(notice.starts_with("read in metres") && notice.contains("--units mm"), "{notice:?}");
+    // The library's line names no front end's control: the CLI adds its
+    // flag, the page its button.
+    assert!(notice.starts_with("read in metres") && !notice.contains("--"), "{notice:?}");
     assert!(!part.warnings.iter().any(|w| w.contains("probably in metres")), "{:?}", part.warnings);
     let metres =
         load_file(&scan_path("raw_mesh.ply"), &LoadOptions { units: mft::mesh::Units::M, ..LoadOptions::default() })

@@ -150,11 +150,8 @@ pub fn from_raw(raw: &RawMesh, name: &str, options: &LoadOptions) -> Result<Part
     let (lo, hi) = bounding_box(raw.positions.iter().copied());
     let across = (hi - lo).max_element();
     let units = options.units.choose(across);
-    let units_notice = (options.units == Units::Auto && units != Units::Mm).then(|| {
-        format!(
-            "read in metres: the part is only {across:.3} units across (under {AUTO_METRES_BELOW}); --units mm reads it in millimetres"
-        )
-    });
+    let units_notice = (options.units == Units::Auto && units != Units::Mm)
+        .then(|| format!("read in metres: the part is only {across:.3} units across (under {AUTO_METRES_BELOW})"));
     let scale = units.to_mm();
     if (lo * scale).abs().max_element().max((hi * scale).abs().max_element()) > MAX_COORDINATE_MM {
         return Err(MeshError::Malformed {

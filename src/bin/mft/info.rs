@@ -106,7 +106,7 @@ fn info_text(part: &Part) -> String {
         lo.z
     );
     match &part.units_notice {
-        Some(n) => s += &format!("  {n}\n"),
+        Some(n) => s += &format!("  {n}; --units mm reads it in millimetres\n"),
         None => s += &format!("  read in {}\n", unit_words(part.units)),
     }
     s += &format!("  components: {}", part.components.len());

@@ -67,7 +67,7 @@ impl PlannerArgs {
     fn load(&self, mesh: &FsPath) -> Result<Part, String> {
         let part = load_file(mesh, &self.load.options()?).map_err(|e| e.to_string())?;
         if let Some(n) = &part.units_notice {
-            eprintln!("{}: {n}", part.name);
+            eprintln!("{}: {n}; --units mm reads it in millimetres", part.name);
         }
         Ok(part)
     }

@@ -330,19 +330,7 @@ pub fn distances_from_edge(r: &Raster) -> Vec<Option<f64>> {
 /// `radius` of some pass.
 pub fn coverage(mesh: &Mesh, passes: &[Pass], radius: f64) -> f64 {
     let lines: Vec<Vec<DVec3>> = passes.iter().flat_map(polylines).filter(|l| !l.is_empty()).collect();
-    let (mut covered, mut total) = (0.0, 0.0);
-    for f in 0..mesh.face_count() {
-        let [a, b, c] = mesh.corners(f);
-        let area = mesh.face_area(f) / 4.0;
-        let g = (a + b + c) / 3.0;
-        for x in [g, (a + g) / 2.0, (b + g) / 2.0, (c + g) / 2.0] {
-            total += area;
-            if lines.iter().any(|l| distance_to_polyline(l, x).0 <= radius) {
-                covered += area;
-            }
-        }
-    }
-    covered / total
+    covered_share(mesh, |x| lines.iter().any(|l| distance_to_polyline(l, x).0 <= radius))
 }
 
 /// The number of holes (inner boundary loops).
@@ -404,17 +392,23 @@ pub fn coverage_grid(mesh: &Mesh, passes: &[Pass], radius: f64) -> f64 {
             (a + v * t).distance(p) <= radius
         })
     };
-    let (mut covered, mut total) = (0.0, 0.0);
+    covered_share(mesh, within)
+}
+
+/// The share of the mesh area (sampled at 4 points per face, each a
+/// quarter of its area) where `covered` holds.
+fn covered_share(mesh: &Mesh, covered: impl Fn(DVec3) -> bool) -> f64 {
+    let (mut inside, mut total) = (0.0, 0.0);
     for f in 0..mesh.face_count() {
         let [a, b, c] = mesh.corners(f);
         let area = mesh.face_area(f) / 4.0;
         let g = (a + b + c) / 3.0;
         for x in [g, (a + g) / 2.0, (b + g) / 2.0, (c + g) / 2.0] {
             total += area;
-            if within(x) {
-                covered += area;
+            if covered(x) {
+                inside += area;
             }
         }
     }
-    covered / total
+    inside / total
 }
